@@ -1,0 +1,1 @@
+//! The cxx bridge between demIsoFoam and rust-dem (filled by the build-chain work).

@@ -1,0 +1,1 @@
+//! Error values of rust-dem (being written).

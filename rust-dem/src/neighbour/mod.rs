@@ -1,0 +1,1 @@
+//! neighbour (being written).

@@ -1,0 +1,1 @@
+//! particles (being written).
