@@ -1,0 +1,146 @@
+/*---------------------------------------------------------------------------*\
+  =========                 |
+  \\      /  F ield         | demIsoFoam: CFD-DEM-VOF with OpenFOAM and rust-dem
+   \\    /   O peration     |
+    \\  /    A nd           |
+     \\/     M anipulation  |
+-------------------------------------------------------------------------------
+License
+    GPL-3.0-or-later; see LICENSE at the top of the repository.
+
+Description
+    The C++ side of the Rust bridge (foam-solver/dem-bridge). Include it once
+    in demIsoFoam.C after fvCFD.H. It brings in the cxx-generated declarations
+    (namespace dem) and small wrappers in Foam::demBridge that
+      - hand whole OpenFOAM fields to Rust as slices (no copy), and
+      - turn a rust::Error into a FatalError naming the call.
+
+    Usage (see foam-solver/dem-bridge/API.md):
+    \verbatim
+        dem::CouplingSettings settings;         // fill from constant/demProperties
+        rust::Box<dem::Coupling> coupling =
+            demBridge::newCoupling(settings, mesh.nCells());
+        demBridge::fillExchangeFields(*coupling, voidfraction, Ksl, Us, forceDensity);
+    \endverbatim
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef demBridge_H
+#define demBridge_H
+
+#include "rust/cxx.h"
+#include "dem-bridge/src/lib.rs.h"
+
+#include "volFields.H"
+
+#include <cstdint>
+#include <type_traits>
+
+// The bridge passes fields as plain double arrays; these are the layouts it relies on.
+static_assert
+(
+    std::is_same<Foam::scalar, double>::value,
+    "demIsoFoam needs OpenFOAM built with double precision (WM_PRECISION_OPTION=DP)"
+);
+static_assert
+(
+    std::is_same<Foam::label, std::int32_t>::value,
+    "demIsoFoam needs OpenFOAM built with 32-bit labels (WM_LABEL_SIZE=32)"
+);
+static_assert
+(
+    sizeof(Foam::vector) == 3*sizeof(Foam::scalar)
+ && std::is_standard_layout<Foam::vector>::value,
+    "Foam::vector must be three contiguous scalars to pass a vectorField as 3*n doubles"
+);
+
+namespace Foam
+{
+namespace demBridge
+{
+
+//- The cell values of a scalar field as a mutable Rust slice (n values)
+inline rust::Slice<double> slice(scalarField& field)
+{
+    return rust::Slice<double>(field.data(), field.size());
+}
+
+//- The cell values of a vector field as a mutable Rust slice (3n values, x y z per cell)
+inline rust::Slice<double> slice(vectorField& field)
+{
+    return rust::Slice<double>
+    (
+        reinterpret_cast<double*>(field.data()),
+        3*static_cast<std::size_t>(field.size())
+    );
+}
+
+//- Create the coupling for a mesh of nCells cells; FatalError on bad settings
+inline rust::Box<dem::Coupling> newCoupling
+(
+    const dem::CouplingSettings& settings,
+    const label nCells
+)
+{
+    try
+    {
+        return dem::new_coupling(settings, static_cast<std::size_t>(nCells));
+    }
+    catch (const rust::Error& error)
+    {
+        FatalErrorInFunction
+            << "dem-bridge: cannot create the coupling:" << nl
+            << "    " << error.what() << nl
+            << exit(FatalError);
+        throw;  // not reached: exit(FatalError) does not return
+    }
+}
+
+//- Let Rust fill the exchange fields (cell values), then update their
+//  boundary values. With no particles voidfraction is left as it is and
+//  Ksl, Us and forceDensity become zero.
+inline void fillExchangeFields
+(
+    dem::Coupling& coupling,
+    volScalarField& voidfraction,
+    volScalarField& Ksl,
+    volVectorField& Us,
+    volVectorField& forceDensity
+)
+{
+    try
+    {
+        coupling.fill_exchange_fields
+        (
+            slice(voidfraction.primitiveFieldRef()),
+            slice(Ksl.primitiveFieldRef()),
+            slice(Us.primitiveFieldRef()),
+            slice(forceDensity.primitiveFieldRef())
+        );
+    }
+    catch (const rust::Error& error)
+    {
+        FatalErrorInFunction
+            << "dem-bridge: filling the exchange fields failed:" << nl
+            << "    " << error.what() << nl
+            << exit(FatalError);
+    }
+
+    voidfraction.correctBoundaryConditions();
+    Ksl.correctBoundaryConditions();
+    Us.correctBoundaryConditions();
+    forceDensity.correctBoundaryConditions();
+}
+
+//- "dem-bridge <version>" for the start-up log
+inline std::string version()
+{
+    return std::string(dem::version());
+}
+
+} // End namespace demBridge
+} // End namespace Foam
+
+#endif
+
+// ************************************************************************* //
