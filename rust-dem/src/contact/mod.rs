@@ -1,1 +1,18 @@
-//! contact (being written).
+//! Contact laws: materials and pair tables, Hertz normal force with restitution damping,
+//! Mindlin tangential force with history and Coulomb limit, optional rolling resistance
+//! (constant torque or EPSD), composed by name in [`ContactModel`].
+//!
+//! Not included: cohesion, adhesion (JKR), plasticity, twisting resistance.
+
+pub mod contact_model;
+pub mod material;
+pub mod normal_hertz;
+pub mod rolling_constant_torque;
+pub mod rolling_epsd;
+pub mod tangential_mindlin;
+
+pub use contact_model::{
+    rolling_inertia_of_pair, ContactForces, ContactGeometry, ContactHistory, ContactModel,
+    NormalModel, RollingModel, TangentialModel,
+};
+pub use material::{damping_factor_from_restitution, Material, PairProps, PairTable};

@@ -1,0 +1,170 @@
+//! Mindlin tangential force with history, viscous damping and the Coulomb limit (`mindlin`).
+//!
+//! Equations (no-slip Mindlin spring as LIGGGHTS' `tangential history`, Di Renzo & Di Maio 2004;
+//! truncation after Luding 2008):
+//!
+//! ```text
+//!   s      <- |s| (s - (s.n) n) / |s - (s.n) n|     (rotate the spring into the tangent plane)
+//!   s      <- s + v_t dt                             (accumulate the tangential displacement)
+//!   k_t    = 8 G* sqrt(R* delta)
+//!   gamma_t = -2 sqrt(5/6) beta sqrt(k_t m*)
+//!   F_t    = -k_t s - gamma_t v_t                    (trial force)
+//!   if |F_t| > mu F_n:   F_t <- mu F_n F_t/|F_t|,   s <- -(F_t + gamma_t v_t)/k_t
+//! ```
+//!
+//! Symbols: s tangential spring displacement (m, the contact history), v_t = v_rel - (v_rel.n) n
+//! tangential relative velocity of the surfaces at the contact point (m/s), G* effective shear
+//! modulus (Pa), R* effective radius (m), delta overlap (m), m* effective mass (kg), beta damping
+//! factor from the restitution, mu friction coefficient, F_n >= 0 normal force (N).
+//!
+//! The limit is applied to the total tangential force (spring + dashpot), so |F_t| <= mu F_n holds
+//! at every step, and the spring is reset to the displacement that reproduces the limited force:
+//! during sliding the force stays at mu F_n and a reversal of v_t unloads the spring elastically.
+//! LIGGGHTS compares only the spring part with mu F_n and drops the dashpot while sliding; the
+//! two agree in the sliding limit and differ slightly in the stick-slip transition.
+//!
+//! Known bias: k_t uses the total displacement times the current stiffness (not the incremental
+//! Mindlin-Deresiewicz loading history), the usual simplification of DEM codes; energy is not
+//! exactly conserved by the spring when delta changes during a stick phase.
+//!
+//! References:
+//! - Mindlin (1949) J. Appl. Mech. 16, 259-268.
+//! - Di Renzo & Di Maio (2004) Chem. Eng. Sci. 59, 525-541.
+//! - Luding (2008) Granular Matter 10, 235-246 (spring truncation).
+//!
+//! Usage: parameters from the material pair ([`PairProps`]): `youngs_modulus`, `poisson_ratio`
+//! (-> G*), `restitution` (-> beta), `friction` (mu); no entry of its own.
+
+use nalgebra::Vector3;
+
+use super::material::PairProps;
+use super::normal_hertz::SQRT_FIVE_SIXTHS;
+
+/// Tangential force on this particle, N; updates the spring displacement `spring` (m).
+///
+/// `sqrt_radius_overlap` = sqrt(R* delta) (m), `normal` the unit contact normal,
+/// `tangential_velocity` the tangential relative velocity (m/s, perpendicular to `normal`),
+/// `normal_force` the (clamped, >= 0) normal force magnitude (N), `dt` the time step (s).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn mindlin_tangential_force(
+    props: &PairProps,
+    sqrt_radius_overlap: f64,
+    effective_mass: f64,
+    normal: &Vector3<f64>,
+    tangential_velocity: &Vector3<f64>,
+    normal_force: f64,
+    dt: f64,
+    spring: &mut Vector3<f64>,
+) -> Vector3<f64> {
+    rotate_into_tangent_plane(spring, normal);
+    *spring += tangential_velocity * dt;
+    let limit = props.friction * normal_force;
+    if !(limit > 0.0) {
+        *spring = Vector3::zeros();
+        return Vector3::zeros();
+    }
+    let stiffness = 8.0 * props.effective_shear_modulus * sqrt_radius_overlap;
+    let damping =
+        -2.0 * SQRT_FIVE_SIXTHS * props.damping_factor * (stiffness * effective_mass).sqrt();
+    let trial = -(*spring * stiffness + tangential_velocity * damping);
+    let trial_squared = trial.norm_squared();
+    if trial_squared <= limit * limit {
+        return trial;
+    }
+    let limited = trial * (limit / trial_squared.sqrt());
+    *spring = -(limited + tangential_velocity * damping) / stiffness;
+    limited
+}
+
+/// Removes the normal component of a history vector and restores its length, so that a contact
+/// that rotates as a whole keeps its stored elastic energy (LIGGGHTS does the same).
+#[inline]
+pub fn rotate_into_tangent_plane(history: &mut Vector3<f64>, normal: &Vector3<f64>) {
+    let old_squared = history.norm_squared();
+    if old_squared > 0.0 {
+        let projected = *history - normal * history.dot(normal);
+        let new_squared = projected.norm_squared();
+        *history = if new_squared > 0.0 {
+            projected * (old_squared / new_squared).sqrt()
+        } else {
+            Vector3::zeros()
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::material::{Material, PairProps};
+
+    fn props(friction: f64, restitution: f64) -> PairProps {
+        let m = Material {
+            density: 2500.0,
+            youngs_modulus: 7e10,
+            poisson_ratio: 0.25,
+            restitution,
+            friction,
+            rolling_friction: 0.0,
+        };
+        PairProps::from_materials(&m, &m)
+    }
+
+    #[test]
+    fn stick_force_is_mindlin_spring() {
+        // Reference: k_t = 8 G* sqrt(R* delta) (Mindlin 1949) times the accumulated displacement.
+        let p = props(0.5, 1.0);
+        let (r, d) = (1e-3, 1e-6);
+        let sqrt_rd = (r * d).sqrt();
+        let n = Vector3::z();
+        let v = Vector3::new(1e-3, 0.0, 0.0);
+        let mut s = Vector3::zeros();
+        let f = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &v, 10.0, 1e-6, &mut s);
+        let k_t = 8.0 * p.effective_shear_modulus * sqrt_rd;
+        assert!((s.x - 1e-9).abs() < 1e-24);
+        assert!((f.x + k_t * 1e-9).abs() < 1e-12 * k_t * 1e-9);
+        assert_eq!(f.y, 0.0);
+    }
+
+    #[test]
+    fn coulomb_limit_and_consistent_spring() {
+        // Reference: Coulomb's law |F_t| <= mu F_n; during sliding |F_t| = mu F_n exactly.
+        let p = props(0.3, 0.7);
+        let (r, d) = (1e-3, 1e-6);
+        let sqrt_rd = (r * d).sqrt();
+        let n = Vector3::z();
+        let v = Vector3::new(0.5, -0.2, 0.0);
+        let f_n = 2.0;
+        let mut s = Vector3::zeros();
+        let mut last = Vector3::zeros();
+        for _ in 0..200 {
+            last = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &v, f_n, 1e-6, &mut s);
+            assert!(last.norm() <= 0.3 * f_n * (1.0 + 1e-14));
+        }
+        assert!((last.norm() / (0.3 * f_n) - 1.0).abs() < 1e-14);
+        // Force opposes the sliding direction.
+        assert!((last.normalize() + v.normalize()).norm() < 1e-12);
+        // The truncated spring reproduces the limited force when v_t stops: elastic unloading
+        // from the limit, so the force keeps magnitude mu F_n minus the dashpot part.
+        let k_t = 8.0 * p.effective_shear_modulus * sqrt_rd;
+        let zero = Vector3::zeros();
+        let at_rest = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &zero, f_n, 1e-6, &mut s);
+        assert!((at_rest + s * k_t).norm() < 1e-12 * at_rest.norm());
+        assert!(at_rest.norm() <= 0.3 * f_n);
+        // Zero friction: no force, spring reset.
+        let mut s2 = Vector3::new(1e-6, 0.0, 0.0);
+        let f0 = mindlin_tangential_force(&props(0.0, 0.7), sqrt_rd, 1e-5, &n, &v, f_n, 1e-6, &mut s2);
+        assert_eq!(f0, Vector3::zeros());
+        assert_eq!(s2, Vector3::zeros());
+    }
+
+    #[test]
+    fn spring_rotation_keeps_length() {
+        let mut h = Vector3::new(1.0, 0.0, 1.0);
+        rotate_into_tangent_plane(&mut h, &Vector3::z());
+        assert!((h - Vector3::new(2f64.sqrt(), 0.0, 0.0)).norm() < 1e-15);
+        let mut along = Vector3::new(0.0, 0.0, 3.0);
+        rotate_into_tangent_plane(&mut along, &Vector3::z());
+        assert_eq!(along, Vector3::zeros());
+    }
+}
