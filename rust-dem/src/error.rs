@@ -120,4 +120,32 @@ pub enum DemError {
         #[source]
         source: std::io::Error,
     },
+
+    /// A particle file (`x y z d` lines or OpenFOAM `kinematicCloudPositions`) has a bad line.
+    #[error("particle file '{path}', line {line}: {reason}")]
+    ParticleFile {
+        /// Path of the file.
+        path: String,
+        /// 1-based line number of the offending line (0 when the file as a whole is wrong).
+        line: usize,
+        /// What is wrong and what is valid there.
+        reason: String,
+    },
+
+    /// A random fill could not place the requested number of particles without overlap.
+    #[error(
+        "random fill placed only {placed} of {requested} particles (solid fraction {solid_fraction:.3} \
+         of the region) after {attempts} attempts; random sequential placement jams near 0.3-0.38, \
+         so enlarge the region, request fewer particles, or fill on a lattice"
+    )]
+    FillIncomplete {
+        /// Number of particles asked for.
+        requested: usize,
+        /// Number actually placed.
+        placed: usize,
+        /// Solid volume placed divided by the region volume.
+        solid_fraction: f64,
+        /// Total placement attempts made.
+        attempts: u64,
+    },
 }
