@@ -1,0 +1,197 @@
+//! One particle snapshot as a VTK XML PolyData file (`.vtp`), readable by ParaView with no plugin.
+//!
+//! Layout: points (Float64), one vertex cell per particle (Int64 connectivity and offsets), point
+//! data `id` (UInt64), `diameter` (m), `velocity` (m/s), `angular_velocity` (rad/s), `force` (N),
+//! and any extra scalar or vector fields the caller passes; field data `TimeValue` (s). All arrays
+//! are in one appended block of raw little-endian binary, each preceded by its byte count as a
+//! UInt64 (`header_type="UInt64"`), which ParaView 5.x and VTK >= 6 read. The file is written to a
+//! temporary name and renamed, so a reader never sees half a file.
+
+use std::io::Write;
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+use crate::error::{DemError, DemResult};
+
+/// The particle fields of one snapshot, as slices of equal length (one entry per particle).
+///
+/// Taking slices keeps the writer independent of the engine's storage.
+#[derive(Debug, Clone, Copy)]
+pub struct ParticleFrame<'a> {
+    /// Simulated time of the snapshot, s.
+    pub time: f64,
+    /// Centre positions, m.
+    pub positions: &'a [Vector3<f64>],
+    /// Stable particle ids.
+    pub ids: &'a [u64],
+    /// Diameters, m.
+    pub diameters: &'a [f64],
+    /// Translational velocities, m/s.
+    pub velocities: &'a [Vector3<f64>],
+    /// Angular velocities, rad/s.
+    pub angular_velocities: &'a [Vector3<f64>],
+    /// Total forces on the particles (contact + body + fluid), N.
+    pub forces: &'a [Vector3<f64>],
+    /// Extra per-particle scalar fields, (name, values); default none.
+    pub extra_scalars: &'a [(&'a str, &'a [f64])],
+    /// Extra per-particle vector fields, (name, values); default none.
+    pub extra_vectors: &'a [(&'a str, &'a [Vector3<f64>])],
+}
+
+impl<'a> ParticleFrame<'a> {
+    /// Number of particles (the length of `positions`).
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Whether the frame holds no particles.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    fn check_lengths(&self) -> DemResult<()> {
+        let n = self.positions.len();
+        let mut lengths: Vec<(String, usize)> = vec![
+            ("ids".into(), self.ids.len()),
+            ("diameters".into(), self.diameters.len()),
+            ("velocities".into(), self.velocities.len()),
+            ("angular_velocities".into(), self.angular_velocities.len()),
+            ("forces".into(), self.forces.len()),
+        ];
+        lengths.extend(self.extra_scalars.iter().map(|(name, v)| (name.to_string(), v.len())));
+        lengths.extend(self.extra_vectors.iter().map(|(name, v)| (name.to_string(), v.len())));
+        for (name, len) in lengths {
+            if len != n {
+                return Err(DemError::InvalidEntry {
+                    entry: format!("particle output field '{name}'"),
+                    value: format!("{len} values"),
+                    valid: format!("must have one value per particle ({n} positions)"),
+                });
+            }
+        }
+        for (name, _) in self.extra_scalars.iter().map(|(n, v)| (n, v.len())).chain(self.extra_vectors.iter().map(|(n, v)| (n, v.len()))) {
+            if name.is_empty() || name.contains(['"', '<', '>', '&']) {
+                return Err(DemError::InvalidEntry {
+                    entry: "particle output field name".into(),
+                    value: format!("'{name}'"),
+                    valid: "must be non-empty and free of the characters \" < > &".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One data array of the appended block.
+struct Array {
+    name: String,
+    vtk_type: &'static str,
+    components: usize,
+    bytes: Vec<u8>,
+}
+
+fn vectors_le(values: &[Vector3<f64>]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(values.len() * 24);
+    for v in values {
+        for c in v.iter() {
+            out.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    out
+}
+
+fn scalars_le(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// The complete `.vtp` file for `frame`, as bytes.
+pub fn vtp_bytes(frame: &ParticleFrame) -> DemResult<Vec<u8>> {
+    frame.check_lengths()?;
+    let n = frame.len();
+    let mut point_data = vec![
+        Array { name: "id".into(), vtk_type: "UInt64", components: 1, bytes: frame.ids.iter().flat_map(|v| v.to_le_bytes()).collect() },
+        Array { name: "diameter".into(), vtk_type: "Float64", components: 1, bytes: scalars_le(frame.diameters) },
+        Array { name: "velocity".into(), vtk_type: "Float64", components: 3, bytes: vectors_le(frame.velocities) },
+        Array { name: "angular_velocity".into(), vtk_type: "Float64", components: 3, bytes: vectors_le(frame.angular_velocities) },
+        Array { name: "force".into(), vtk_type: "Float64", components: 3, bytes: vectors_le(frame.forces) },
+    ];
+    for (name, values) in frame.extra_scalars {
+        point_data.push(Array { name: name.to_string(), vtk_type: "Float64", components: 1, bytes: scalars_le(values) });
+    }
+    for (name, values) in frame.extra_vectors {
+        point_data.push(Array { name: name.to_string(), vtk_type: "Float64", components: 3, bytes: vectors_le(values) });
+    }
+    let time = Array { name: "TimeValue".into(), vtk_type: "Float64", components: 1, bytes: frame.time.to_le_bytes().to_vec() };
+    let points = Array { name: "Points".into(), vtk_type: "Float64", components: 3, bytes: vectors_le(frame.positions) };
+    let connectivity = Array {
+        name: "connectivity".into(),
+        vtk_type: "Int64",
+        components: 1,
+        bytes: (0..n as i64).flat_map(|i| i.to_le_bytes()).collect(),
+    };
+    let offsets = Array {
+        name: "offsets".into(),
+        vtk_type: "Int64",
+        components: 1,
+        bytes: (1..=n as i64).flat_map(|i| i.to_le_bytes()).collect(),
+    };
+
+    let mut xml = String::new();
+    let mut appended: Vec<u8> = Vec::new();
+    let mut declare = |xml: &mut String, array: &Array, indent: &str, extra: &str| {
+        xml.push_str(&format!(
+            "{indent}<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"{extra} format=\"appended\" offset=\"{}\"/>\n",
+            array.vtk_type,
+            array.name,
+            array.components,
+            appended.len()
+        ));
+        appended.extend_from_slice(&(array.bytes.len() as u64).to_le_bytes());
+        appended.extend_from_slice(&array.bytes);
+    };
+    xml.push_str("<?xml version=\"1.0\"?>\n");
+    xml.push_str("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n");
+    xml.push_str("  <PolyData>\n");
+    xml.push_str("    <FieldData>\n");
+    declare(&mut xml, &time, "      ", " NumberOfTuples=\"1\"");
+    xml.push_str("    </FieldData>\n");
+    xml.push_str(&format!(
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+    ));
+    xml.push_str("      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n");
+    for array in &point_data {
+        declare(&mut xml, array, "        ", "");
+    }
+    xml.push_str("      </PointData>\n      <Points>\n");
+    declare(&mut xml, &points, "        ", "");
+    xml.push_str("      </Points>\n      <Verts>\n");
+    declare(&mut xml, &connectivity, "        ", "");
+    declare(&mut xml, &offsets, "        ", "");
+    xml.push_str("      </Verts>\n    </Piece>\n  </PolyData>\n");
+    xml.push_str("  <AppendedData encoding=\"raw\">\n   _");
+    let mut out = xml.into_bytes();
+    out.extend_from_slice(&appended);
+    out.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
+    Ok(out)
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> DemResult<()> {
+    let name = path.display().to_string();
+    let mut temporary = path.as_os_str().to_owned();
+    temporary.push(".tmp");
+    let temporary = std::path::PathBuf::from(temporary);
+    let io = |source| DemError::Io { path: name.clone(), source };
+    {
+        let mut file = std::fs::File::create(&temporary).map_err(io)?;
+        file.write_all(bytes).map_err(io)?;
+        file.flush().map_err(io)?;
+    }
+    std::fs::rename(&temporary, path).map_err(io)
+}
+
+/// Writes `frame` as a `.vtp` file at `path`.
+pub fn write_vtp(path: &Path, frame: &ParticleFrame) -> DemResult<()> {
+    write_atomically(path, &vtp_bytes(frame)?)
+}

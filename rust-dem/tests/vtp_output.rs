@@ -1,0 +1,190 @@
+//! Particle output: a `.vtp` written and parsed back by an independent reader of the VTK XML
+//! appended-raw layout (the VTK file-format specification, "VTK XML formats", appended data with a
+//! UInt64 header), and the ParaView `.series` index across writes and a restart.
+//! Opening the files in ParaView itself is checked by bench/check-vtp-paraview.sh (pvbatch).
+
+use std::path::PathBuf;
+
+use nalgebra::Vector3;
+use rust_dem::output::{vtp_bytes, ParticleFrame, VtpSeries};
+
+/// A scratch directory unique to this test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rust-dem-vtp-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Attribute `key="..."` of an XML start tag.
+fn attribute<'a>(tag: &'a str, key: &str) -> Option<&'a str> {
+    let start = tag.find(&format!(" {key}=\""))? + key.len() + 3;
+    let end = tag[start..].find('"')? + start;
+    Some(&tag[start..end])
+}
+
+/// Parsed arrays of a `.vtp`: name -> (type, components, raw bytes).
+struct Parsed {
+    header: String,
+    arrays: Vec<(String, String, usize, Vec<u8>)>,
+}
+
+fn parse(bytes: &[u8]) -> Parsed {
+    let marker = b"<AppendedData encoding=\"raw\">";
+    let at = bytes.windows(marker.len()).position(|w| w == marker).expect("AppendedData");
+    let header = String::from_utf8(bytes[..at].to_vec()).expect("XML header is text");
+    let underscore = at + marker.len() + bytes[at + marker.len()..].iter().position(|b| *b == b'_').unwrap();
+    let data = &bytes[underscore + 1..];
+    let mut arrays = Vec::new();
+    for tag in header.split('<').filter(|t| t.starts_with("DataArray")) {
+        let name = attribute(tag, "Name").unwrap().to_string();
+        let kind = attribute(tag, "type").unwrap().to_string();
+        let components: usize = attribute(tag, "NumberOfComponents").unwrap().parse().unwrap();
+        assert_eq!(attribute(tag, "format"), Some("appended"));
+        let offset: usize = attribute(tag, "offset").unwrap().parse().unwrap();
+        let length = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
+        arrays.push((name, kind, components, data[offset + 8..offset + 8 + length].to_vec()));
+    }
+    Parsed { header, arrays }
+}
+
+impl Parsed {
+    fn array(&self, name: &str) -> (&str, usize, &[u8]) {
+        let a = self.arrays.iter().find(|a| a.0 == name).unwrap_or_else(|| panic!("no array {name}"));
+        (&a.1, a.2, &a.3)
+    }
+    fn f64s(&self, name: &str) -> Vec<f64> {
+        let (kind, _, raw) = self.array(name);
+        assert_eq!(kind, "Float64");
+        raw.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect()
+    }
+    fn ints(&self, name: &str) -> Vec<i128> {
+        let (kind, _, raw) = self.array(name);
+        raw.chunks_exact(8)
+            .map(|c| match kind {
+                "UInt64" => u64::from_le_bytes(c.try_into().unwrap()) as i128,
+                "Int64" => i64::from_le_bytes(c.try_into().unwrap()) as i128,
+                other => panic!("unexpected type {other}"),
+            })
+            .collect()
+    }
+}
+
+struct Sample {
+    positions: Vec<Vector3<f64>>,
+    ids: Vec<u64>,
+    diameters: Vec<f64>,
+    velocities: Vec<Vector3<f64>>,
+    angular: Vec<Vector3<f64>>,
+    forces: Vec<Vector3<f64>>,
+    pressure: Vec<f64>,
+}
+
+fn sample(n: usize) -> Sample {
+    let v = |k: usize, s: f64| Vector3::new(s * k as f64, -s * k as f64, 0.5 * s);
+    Sample {
+        positions: (0..n).map(|k| v(k, 1e-3)).collect(),
+        ids: (0..n).map(|k| 1000 + 7 * k as u64).collect(),
+        diameters: (0..n).map(|k| 1e-3 * (1.0 + 0.1 * k as f64)).collect(),
+        velocities: (0..n).map(|k| v(k, 0.1)).collect(),
+        angular: (0..n).map(|k| v(k, 10.0)).collect(),
+        forces: (0..n).map(|k| v(k, 1e-4)).collect(),
+        pressure: (0..n).map(|k| 1e5 + k as f64).collect(),
+    }
+}
+
+fn frame<'a>(s: &'a Sample, time: f64, extra: &'a [(&'a str, &'a [f64])]) -> ParticleFrame<'a> {
+    ParticleFrame {
+        time,
+        positions: &s.positions,
+        ids: &s.ids,
+        diameters: &s.diameters,
+        velocities: &s.velocities,
+        angular_velocities: &s.angular,
+        forces: &s.forces,
+        extra_scalars: extra,
+        extra_vectors: &[],
+    }
+}
+
+fn flatten(v: &[Vector3<f64>]) -> Vec<f64> {
+    v.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
+}
+
+#[test]
+fn vtp_round_trip_keeps_every_value_bit_for_bit() {
+    let s = sample(37);
+    let extra = [("fluid_pressure", s.pressure.as_slice())];
+    let bytes = vtp_bytes(&frame(&s, 0.125, &extra)).unwrap();
+    let parsed = parse(&bytes);
+    assert!(parsed.header.contains("type=\"PolyData\"") && parsed.header.contains("NumberOfPoints=\"37\""));
+    assert!(parsed.header.contains("NumberOfVerts=\"37\""));
+    assert_eq!(parsed.f64s("Points"), flatten(&s.positions));
+    assert_eq!(parsed.ints("id"), s.ids.iter().map(|i| *i as i128).collect::<Vec<_>>());
+    assert_eq!(parsed.f64s("diameter"), s.diameters);
+    assert_eq!(parsed.f64s("velocity"), flatten(&s.velocities));
+    assert_eq!(parsed.f64s("angular_velocity"), flatten(&s.angular));
+    assert_eq!(parsed.f64s("force"), flatten(&s.forces));
+    assert_eq!(parsed.f64s("fluid_pressure"), s.pressure);
+    assert_eq!(parsed.f64s("TimeValue"), vec![0.125]);
+    assert_eq!(parsed.array("velocity").1, 3);
+    // One vertex cell per particle: connectivity 0..n, offsets 1..=n.
+    assert_eq!(parsed.ints("connectivity"), (0..37).collect::<Vec<i128>>());
+    assert_eq!(parsed.ints("offsets"), (1..=37).collect::<Vec<i128>>());
+    assert!(bytes.ends_with(b"</AppendedData>\n</VTKFile>\n"));
+}
+
+#[test]
+fn mismatched_field_lengths_are_refused_by_name() {
+    let s = sample(5);
+    let short = vec![1.0; 4];
+    let extra = [("drag", short.as_slice())];
+    let message = vtp_bytes(&frame(&s, 0.0, &extra)).unwrap_err().to_string();
+    assert!(message.contains("'drag'") && message.contains("5 positions"), "{message}");
+}
+
+#[test]
+fn empty_frame_is_a_valid_file() {
+    let s = sample(0);
+    let parsed = parse(&vtp_bytes(&frame(&s, 0.0, &[])).unwrap());
+    assert!(parsed.header.contains("NumberOfPoints=\"0\""));
+    assert!(parsed.f64s("Points").is_empty());
+}
+
+#[test]
+fn series_index_lists_every_write_and_a_restart_replaces_later_frames() {
+    let dir = scratch("series");
+    let s = sample(3);
+    let mut series = VtpSeries::open(&dir, "particles").unwrap();
+    for k in 0..4 {
+        series.write(&frame(&s, 0.01 * k as f64, &[])).unwrap();
+    }
+    let index: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("particles.vtp.series")).unwrap()).unwrap();
+    assert_eq!(index["file-series-version"], "1.0");
+    let files = index["files"].as_array().unwrap();
+    assert_eq!(files.len(), 4);
+    assert_eq!(files[2]["name"], "particles_000002.vtp");
+    assert_eq!(files[2]["time"].as_f64().unwrap(), 0.02);
+    for f in files {
+        let path = dir.join(f["name"].as_str().unwrap());
+        let parsed = parse(&std::fs::read(&path).unwrap());
+        assert_eq!(parsed.f64s("TimeValue"), vec![f["time"].as_f64().unwrap()]);
+    }
+    // A run restarted from t = 0.015 re-opens the series and writes t = 0.02 again.
+    let mut restarted = VtpSeries::open(&dir, "particles").unwrap();
+    assert_eq!(restarted.entries().len(), 4);
+    restarted.write(&frame(&s, 0.02, &[])).unwrap();
+    let times: Vec<f64> = restarted.entries().iter().map(|e| e.time).collect();
+    assert_eq!(times, vec![0.0, 0.01, 0.02]);
+    assert!(!dir.join("particles.vtp.series.tmp").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn corrupt_series_index_is_named() {
+    let dir = scratch("corrupt");
+    std::fs::write(dir.join("particles.vtp.series"), "{ not json").unwrap();
+    let message = VtpSeries::open(&dir, "particles").unwrap_err().to_string();
+    assert!(message.contains("particles.vtp.series") && message.contains("file-series-version"), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
