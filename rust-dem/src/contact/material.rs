@@ -266,9 +266,9 @@ mod tests {
     #[test]
     fn damping_factor_values() {
         // Reference: beta = ln e / sqrt(ln^2 e + pi^2); e = 0.5 -> ln 0.5 = -0.693147...,
-        // beta = -0.693147 / sqrt(0.480453 + 9.869604) = -0.215438 (hand calculation).
+        // beta = -0.693147 / sqrt(0.480453 + 9.869604) = -0.215454 (hand calculation).
         assert_eq!(damping_factor_from_restitution(1.0), 0.0);
-        assert!((damping_factor_from_restitution(0.5) + 0.215_438_6).abs() < 1e-6);
+        assert!((damping_factor_from_restitution(0.5) + 0.215_453_8).abs() < 1e-6);
         // e -> 0 gives beta -> -1.
         assert!((damping_factor_from_restitution(1e-300) + 1.0).abs() < 1e-4);
     }

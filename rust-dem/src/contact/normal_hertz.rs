@@ -107,7 +107,7 @@ mod tests {
     fn damping_force_and_clamp() {
         // Reference: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) (LIGGGHTS hertz, Tsuji 1992).
         let p = props(0.5);
-        let (r, d, m) = (0.005, 2e-6, 1e-3);
+        let (r, d, m): (f64, f64, f64) = (0.005, 2e-6, 1e-3);
         let e_star = p.effective_youngs_modulus;
         let s_n = 2.0 * e_star * (r * d).sqrt();
         let beta = (0.5f64).ln() / ((0.5f64).ln().powi(2) + std::f64::consts::PI.powi(2)).sqrt();

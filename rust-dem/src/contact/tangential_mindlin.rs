@@ -114,7 +114,7 @@ mod tests {
     fn stick_force_is_mindlin_spring() {
         // Reference: k_t = 8 G* sqrt(R* delta) (Mindlin 1949) times the accumulated displacement.
         let p = props(0.5, 1.0);
-        let (r, d) = (1e-3, 1e-6);
+        let (r, d): (f64, f64) = (1e-3, 1e-6);
         let sqrt_rd = (r * d).sqrt();
         let n = Vector3::z();
         let v = Vector3::new(1e-3, 0.0, 0.0);
@@ -130,7 +130,7 @@ mod tests {
     fn coulomb_limit_and_consistent_spring() {
         // Reference: Coulomb's law |F_t| <= mu F_n; during sliding |F_t| = mu F_n exactly.
         let p = props(0.3, 0.7);
-        let (r, d) = (1e-3, 1e-6);
+        let (r, d): (f64, f64) = (1e-3, 1e-6);
         let sqrt_rd = (r * d).sqrt();
         let n = Vector3::z();
         let v = Vector3::new(0.5, -0.2, 0.0);

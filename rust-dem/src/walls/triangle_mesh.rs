@@ -466,13 +466,14 @@ mod tests {
             mesh.append_contacts(2, &Vector3::new(x, y, 0.4), 0.5, &mut out);
             assert_eq!(out.len(), 1, "at ({x}, {y}): {out:?}");
             assert!((out[0].overlap - 0.1).abs() < 1e-15);
-            assert!((out[0].normal - Vector3::z()).norm() < 1e-15);
+            // Rounding: a centre 1e-15 m from a shared edge may be reported as an edge contact.
+            assert!((out[0].normal - Vector3::z()).norm() < 1e-12, "({x}, {y}): {out:?}");
             assert_eq!(out[0].feature, feature_key(2, 0));
             // Below the sheet: normal flips (two-sided).
             out.clear();
             mesh.append_contacts(2, &Vector3::new(x, y, -0.4), 0.5, &mut out);
             assert_eq!(out.len(), 1);
-            assert!((out[0].normal + Vector3::z()).norm() < 1e-15);
+            assert!((out[0].normal + Vector3::z()).norm() < 1e-12);
         }
     }
 
