@@ -14,3 +14,4 @@ pub mod integrate;
 pub mod init;
 pub mod output;
 pub mod coupling;
+pub mod simulation;

@@ -1,1 +1,7 @@
-//! integrate (being written).
+//! Time integration: velocity Verlet for translation and rotation of spheres (half kick, drift,
+//! force evaluation, half kick), and the Rayleigh time step (paper eq. 17).
+
+pub mod time_step;
+mod verlet;
+
+pub use verlet::{drift, half_kick, DriftReport};

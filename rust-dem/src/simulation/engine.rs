@@ -1,0 +1,488 @@
+//! The DEM step loop: [`Simulation`] owns the particles, walls, contact law and neighbour lists
+//! and advances them with velocity Verlet.
+//!
+//! One step: half kick, drift (walls move too), neighbour rebuild if some particle moved more
+//! than half the skin, contact forces (particle pairs over the half list with exact Newton's
+//! third law, then walls), half kick, stability checks. Forces are summed in an order fixed by the
+//! storage order and the chunking, which depends only on the particles, so a run gives the same
+//! bits with any number of threads and from run to run.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+#[cfg(feature = "parallel")]
+use rayon::prelude::*;
+
+use super::pair_forces::{OverlapRecord, PairPass, ParticleView};
+use super::settings::DemSettings;
+use super::wall_forces::{describe_wall, for_each_wall_contact, wall_speed, WallHistoryEntry, WallPass};
+use crate::contact::{ContactModel, PairTable, RollingModel};
+use crate::error::{DemError, DemResult};
+use crate::init::InitialParticle;
+use crate::integrate::time_step::minimum_rayleigh_time;
+use crate::integrate::{drift, half_kick};
+use crate::neighbour::NeighbourList;
+use crate::particles::ParticleStore;
+use crate::walls::Walls;
+
+/// A soft-sphere DEM simulation.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Simulation {
+    pub(crate) settings: DemSettings,
+    pub(crate) model: ContactModel,
+    pub(crate) table: PairTable,
+    pub(crate) store: ParticleStore,
+    pub(crate) walls: Walls,
+    pub(crate) neighbours: NeighbourList,
+    /// Wall contact history per force chunk (same chunks as `neighbours.chunk_start`).
+    pub(crate) wall_history: Vec<Vec<WallHistoryEntry>>,
+    #[serde(skip)]
+    wall_history_next: Vec<Vec<WallHistoryEntry>>,
+    pub(crate) dt: f64,
+    pub(crate) rayleigh_time: f64,
+    pub(crate) step: u64,
+    pub(crate) time: f64,
+    pub(crate) last_overlap: OverlapRecord,
+}
+
+/// One task of a force phase: a chunk and the mutable data it may write.
+struct ChunkTask<'a> {
+    chunk: usize,
+    base: usize,
+    force: &'a mut [Vector3<f64>],
+    torque: &'a mut [Vector3<f64>],
+    tangential: &'a mut [Vector3<f64>],
+    rolling: &'a mut [Vector3<f64>],
+    wall_old: &'a [WallHistoryEntry],
+    wall_new: &'a mut Vec<WallHistoryEntry>,
+}
+
+impl Simulation {
+    /// Builds a simulation from settings, initial particles (stable id = position in the slice)
+    /// and walls. Checks the settings, the materials, every particle, initial overlaps between
+    /// particles and with the walls; each problem is an error naming the entry or particle.
+    /// Computes the initial forces, so the first [`Simulation::step`] is a full Verlet step.
+    pub fn new(settings: DemSettings, particles: &[InitialParticle], walls: Walls) -> DemResult<Self> {
+        let model = ContactModel::from_names(&settings.normal_model, &settings.tangential_model, &settings.rolling_model)?
+            .with_rolling_damping_ratio(settings.rolling_damping_ratio)?;
+        let table = PairTable::new(&settings.materials)?;
+        check_settings(&settings)?;
+        let mut store = ParticleStore::default();
+        for (index, p) in particles.iter().enumerate() {
+            let id = index as u64;
+            let bad = |entry: &str, value: String, valid: &str| DemError::InvalidParticle {
+                id,
+                entry: entry.into(),
+                value,
+                valid: valid.into(),
+            };
+            if !(p.radius.is_finite() && p.radius > 0.0) {
+                return Err(bad("diameter", format!("{} m", 2.0 * p.radius), "must be a finite number > 0 m"));
+            }
+            if !p.position.iter().all(|x| x.is_finite()) {
+                return Err(bad("position", format!("{:?}", p.position.as_slice()), "must be finite (m)"));
+            }
+            if !p.velocity.iter().all(|x| x.is_finite()) {
+                return Err(bad("velocity", format!("{:?}", p.velocity.as_slice()), "must be finite (m/s)"));
+            }
+            let material = settings.materials.get(p.material as usize).ok_or_else(|| {
+                bad(
+                    "material",
+                    p.material.to_string(),
+                    &format!("must be a material index below {}", settings.materials.len()),
+                )
+            })?;
+            store.push_sphere(id, p.position, p.velocity, p.radius, material.density, p.material);
+        }
+        if particles.is_empty() {
+            return Err(DemError::InvalidEntry {
+                entry: "particles".into(),
+                value: "none".into(),
+                valid: "at least one particle is needed".into(),
+            });
+        }
+        let rayleigh_time = minimum_rayleigh_time(&store.radius, &store.material, &settings.materials)?;
+        let dt = settings.time_step.time_step(rayleigh_time)?;
+        let largest_diameter = 2.0 * store.radius.iter().cloned().fold(0.0, f64::max);
+        let skin = settings.skin.unwrap_or(0.1 * largest_diameter);
+        if !(skin.is_finite() && skin > 0.0) {
+            return Err(DemError::InvalidEntry {
+                entry: "skin".into(),
+                value: format!("{skin}"),
+                valid: "must be a finite number > 0 m (default 0.1 x the largest diameter)".into(),
+            });
+        }
+        let keep_rolling = model.rolling == RollingModel::Epsd;
+        let mut simulation = Self {
+            settings,
+            model,
+            table,
+            store,
+            walls,
+            neighbours: NeighbourList::new(skin, keep_rolling),
+            wall_history: Vec::new(),
+            wall_history_next: Vec::new(),
+            dt,
+            rayleigh_time,
+            step: 0,
+            time: 0.0,
+            last_overlap: OverlapRecord::default(),
+        };
+        simulation.rebuild_neighbours();
+        simulation.check_initial_overlaps()?;
+        simulation.compute_forces();
+        simulation.store.shrink_to_fit();
+        Ok(simulation)
+    }
+
+    fn check_initial_overlaps(&self) -> DemResult<()> {
+        let s = &self.store;
+        let tolerance = self.settings.initial_overlap_tolerance;
+        for i in 0..s.len() {
+            for k in self.neighbours.range(i) {
+                let j = self.neighbours.partner[k] as usize;
+                let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).norm();
+                let ratio = overlap / (2.0 * s.radius[i].min(s.radius[j]));
+                if ratio > tolerance {
+                    let (id_a, id_b) = (s.id[i].min(s.id[j]), s.id[i].max(s.id[j]));
+                    return Err(DemError::InitialOverlap { id_a, id_b, overlap, ratio, tolerance });
+                }
+            }
+        }
+        let mut buffer = Vec::new();
+        for i in 0..s.len() {
+            if let Some((plane, distance)) = self.walls.plane_behind(&s.position[i]) {
+                return Err(DemError::OutsideWall {
+                    id: s.id[i],
+                    wall: describe_wall(&self.walls, plane),
+                    penetration: s.radius[i] - distance,
+                    ratio: (s.radius[i] - distance) / (2.0 * s.radius[i]),
+                    tolerance,
+                });
+            }
+            let mut worst: Option<(f64, u64)> = None;
+            for_each_wall_contact(&self.walls, &s.position[i], s.radius[i], &mut buffer, |contact| {
+                if worst.map_or(true, |(o, _)| contact.overlap > o) {
+                    worst = Some((contact.overlap, contact.feature));
+                }
+            });
+            if let Some((penetration, feature)) = worst {
+                let ratio = penetration / (2.0 * s.radius[i]);
+                if ratio > tolerance {
+                    return Err(DemError::OutsideWall {
+                        id: s.id[i],
+                        wall: describe_wall(&self.walls, (feature >> 32) as usize),
+                        penetration,
+                        ratio,
+                        tolerance,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances one time step. Stops with [`DemError::BlowUp`] (naming the particle, the step
+    /// and the likely cause) when an overlap exceeds `blow_up_overlap` of a diameter or a value
+    /// becomes non-finite; the state is then left as it was detected.
+    pub fn step(&mut self) -> DemResult<()> {
+        let half_dt = 0.5 * self.dt;
+        let gravity = self.settings.gravity;
+        half_kick(&mut self.store, half_dt, gravity);
+        let report = drift(&mut self.store, self.dt, &self.neighbours.reference);
+        self.walls.advance(self.dt);
+        self.step += 1;
+        self.time += self.dt;
+        if !report.all_finite {
+            return Err(self.non_finite_error());
+        }
+        if report.max_displacement_squared > self.neighbours.trigger_distance * self.neighbours.trigger_distance {
+            self.rebuild_neighbours();
+        }
+        self.compute_forces();
+        if !half_kick(&mut self.store, half_dt, gravity) {
+            return Err(self.non_finite_error());
+        }
+        if self.last_overlap.ratio > self.settings.blow_up_overlap {
+            return Err(self.overlap_error());
+        }
+        Ok(())
+    }
+
+    /// Runs `steps` steps (stops at the first error).
+    pub fn run(&mut self, steps: u64) -> DemResult<()> {
+        for _ in 0..steps {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn rebuild_neighbours_public(&mut self) {
+        self.rebuild_neighbours();
+    }
+
+    pub(crate) fn wall_history_next_ref(&self) -> &[Vec<WallHistoryEntry>] {
+        &self.wall_history_next
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        self.neighbours.rebuild(&mut self.store);
+        // Carry the wall history through the reorder and into the new chunks.
+        let old_to_new = self.neighbours.last_old_to_new();
+        let mut all: Vec<WallHistoryEntry> = self.wall_history.drain(..).flatten().collect();
+        for entry in &mut all {
+            entry.particle = old_to_new[entry.particle as usize];
+        }
+        all.sort_unstable_by_key(|e| (e.particle, e.feature));
+        let chunks = self.neighbours.chunk_start.len() - 1;
+        self.wall_history = vec![Vec::new(); chunks];
+        self.wall_history_next = vec![Vec::new(); chunks];
+        let mut c = 0;
+        for entry in all {
+            while entry.particle >= self.neighbours.chunk_start[c + 1] {
+                c += 1;
+            }
+            self.wall_history[c].push(entry);
+        }
+    }
+
+    /// Evaluates all contact forces and torques (plus the external ones) at the current state.
+    fn compute_forces(&mut self) {
+        let ParticleStore {
+            position,
+            velocity,
+            angular_velocity,
+            radius,
+            mass,
+            inertia,
+            force,
+            torque,
+            id,
+            material,
+            external_force,
+            external_torque,
+        } = &mut self.store;
+        reset_forces(force, external_force);
+        reset_forces(torque, external_torque);
+        let particles = ParticleView {
+            position,
+            velocity,
+            angular_velocity,
+            radius,
+            mass,
+            inertia,
+            id,
+            material,
+        };
+        let neighbours = &mut self.neighbours;
+        let pair_pass = PairPass {
+            particles,
+            offsets: &neighbours.offsets,
+            partner: &neighbours.partner,
+            model: &self.model,
+            table: &self.table,
+            dt: self.dt,
+        };
+        let wall_pass = WallPass { particles, walls: &self.walls, model: &self.model, table: &self.table, dt: self.dt };
+        let chunk_start = &neighbours.chunk_start;
+        let chunks = chunk_start.len() - 1;
+        let offsets = &neighbours.offsets;
+        let mut record = OverlapRecord::default();
+        for phase in 0..2 {
+            // Split the mutable arrays into the pieces each task of this phase may write.
+            let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 1);
+            let mut force_rest: &mut [Vector3<f64>] = force;
+            let mut torque_rest: &mut [Vector3<f64>] = torque;
+            let mut tangential_rest: &mut [Vector3<f64>] = &mut neighbours.tangential;
+            let mut rolling_rest: &mut [Vector3<f64>] = &mut neighbours.rolling;
+            let keep_rolling = !rolling_rest.is_empty();
+            let mut consumed = 0usize;
+            let mut consumed_pairs = 0usize;
+            let mut wall_new_iter = self.wall_history_next.iter_mut().enumerate();
+            for chunk in (phase..chunks).step_by(2) {
+                let start = chunk_start[chunk] as usize;
+                let end = chunk_start[(chunk + 2).min(chunks)] as usize;
+                let (_, rest) = std::mem::take(&mut force_rest).split_at_mut(start - consumed);
+                let (f, rest) = rest.split_at_mut(end - start);
+                force_rest = rest;
+                let (_, rest) = std::mem::take(&mut torque_rest).split_at_mut(start - consumed);
+                let (t, rest) = rest.split_at_mut(end - start);
+                torque_rest = rest;
+                consumed = end;
+                let pair_start = offsets[start] as usize;
+                let pair_end = offsets[chunk_start[chunk + 1] as usize] as usize;
+                let (_, rest) = std::mem::take(&mut tangential_rest).split_at_mut(pair_start - consumed_pairs);
+                let (tg, rest) = rest.split_at_mut(pair_end - pair_start);
+                tangential_rest = rest;
+                let rl = if keep_rolling {
+                    let (_, rest) = std::mem::take(&mut rolling_rest).split_at_mut(pair_start - consumed_pairs);
+                    let (rl, rest) = rest.split_at_mut(pair_end - pair_start);
+                    rolling_rest = rest;
+                    rl
+                } else {
+                    &mut []
+                };
+                consumed_pairs = pair_end;
+                let wall_new = loop {
+                    match wall_new_iter.next() {
+                        Some((c, v)) if c == chunk => break v,
+                        Some(_) => continue,
+                        None => unreachable!("one wall history list per chunk"),
+                    }
+                };
+                tasks.push(ChunkTask {
+                    chunk,
+                    base: start,
+                    force: f,
+                    torque: t,
+                    tangential: tg,
+                    rolling: rl,
+                    wall_old: &self.wall_history[chunk],
+                    wall_new,
+                });
+            }
+            let run = |task: ChunkTask| -> OverlapRecord {
+                let owners = chunk_start[task.chunk] as usize..chunk_start[task.chunk + 1] as usize;
+                let pairs = pair_pass.run(owners.clone(), task.base, task.force, task.torque, task.tangential, task.rolling);
+                let walls = wall_pass.run(owners, task.base, task.force, task.torque, task.wall_old, task.wall_new);
+                pairs.max(walls)
+            };
+            #[cfg(feature = "parallel")]
+            let results: Vec<OverlapRecord> = tasks.into_par_iter().map(run).collect();
+            #[cfg(not(feature = "parallel"))]
+            let results: Vec<OverlapRecord> = tasks.into_iter().map(run).collect();
+            for r in results {
+                record = record.max(r);
+            }
+        }
+        std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);
+        self.last_overlap = record;
+    }
+
+    fn overlap_error(&self) -> DemError {
+        let r = self.last_overlap;
+        let s = &self.store;
+        let i = r.index;
+        let dt_ratio = self.dt / self.rayleigh_time;
+        let (what, cause) = match (r.partner, r.wall) {
+            (Some(j), _) => {
+                let speed = (s.velocity[i] - s.velocity[j]).norm();
+                (
+                    format!(
+                        "overlap with particle {} is {:.3} of the diameter, above the limit {}",
+                        s.id[j], r.ratio, self.settings.blow_up_overlap
+                    ),
+                    format!(
+                        "time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time {:.3e} s; \
+                         chi <= 0.2 is safe) or particles too fast (relative speed {:.3e} m/s moves \
+                         {:.3} of a diameter per step)",
+                        self.dt,
+                        dt_ratio,
+                        self.rayleigh_time,
+                        speed,
+                        speed * self.dt / (2.0 * s.radius[i])
+                    ),
+                )
+            }
+            (None, wall) => {
+                let wall = wall.unwrap_or(0);
+                let wall_speed = wall_speed(&self.walls, wall);
+                let cause = if wall_speed * self.dt > 0.01 * 2.0 * s.radius[i] {
+                    format!(
+                        "walls moving too fast ({} moves at {:.3e} m/s, {:.3} of a diameter per \
+                         step) or time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time)",
+                        describe_wall(&self.walls, wall),
+                        wall_speed,
+                        wall_speed * self.dt / (2.0 * s.radius[i]),
+                        self.dt,
+                        dt_ratio
+                    )
+                } else {
+                    format!(
+                        "time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time {:.3e} s; \
+                         chi <= 0.2 is safe) or particle too fast ({:.3e} m/s)",
+                        self.dt,
+                        dt_ratio,
+                        self.rayleigh_time,
+                        s.velocity[i].norm()
+                    )
+                };
+                (
+                    format!(
+                        "overlap with {} is {:.3} of the diameter, above the limit {}",
+                        describe_wall(&self.walls, wall),
+                        r.ratio,
+                        self.settings.blow_up_overlap
+                    ),
+                    cause,
+                )
+            }
+        };
+        DemError::BlowUp { step: self.step, time: self.time, id: s.id[i], what, cause }
+    }
+
+    fn non_finite_error(&self) -> DemError {
+        let s = &self.store;
+        let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        let bad = (0..s.len())
+            .find(|&i| !(finite(&s.position[i]) && finite(&s.velocity[i]) && finite(&s.angular_velocity[i])))
+            .unwrap_or(0);
+        let quantity = if !finite(&s.position[bad]) {
+            "position"
+        } else if !finite(&s.velocity[bad]) {
+            "velocity"
+        } else {
+            "angular velocity"
+        };
+        let external = !s.external_force.is_empty() && !finite(&s.external_force[bad]);
+        DemError::BlowUp {
+            step: self.step,
+            time: self.time,
+            id: s.id[bad],
+            what: format!("{quantity} is not finite"),
+            cause: if external {
+                "the external (fluid) force on it is not finite".into()
+            } else {
+                format!(
+                    "time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time {:.3e} s; chi <= 0.2 is safe)",
+                    self.dt,
+                    self.dt / self.rayleigh_time,
+                    self.rayleigh_time
+                )
+            },
+        }
+    }
+}
+
+/// Sets `values` to `external` (if it is non-empty) or zero.
+fn reset_forces(values: &mut [Vector3<f64>], external: &[Vector3<f64>]) {
+    if external.is_empty() {
+        values.iter_mut().for_each(|v| *v = Vector3::zeros());
+    } else {
+        values.copy_from_slice(external);
+    }
+}
+
+fn check_settings(settings: &DemSettings) -> DemResult<()> {
+    let bad = |entry: &str, value: f64, valid: &str| DemError::InvalidEntry {
+        entry: entry.into(),
+        value: format!("{value}"),
+        valid: valid.into(),
+    };
+    if !settings.gravity.iter().all(|g| g.is_finite()) {
+        return Err(DemError::InvalidEntry {
+            entry: "gravity".into(),
+            value: format!("{:?}", settings.gravity.as_slice()),
+            valid: "must be a finite vector (m/s^2)".into(),
+        });
+    }
+    let tolerance = settings.initial_overlap_tolerance;
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(bad("initial_overlap_tolerance", tolerance, "must be a finite fraction >= 0 of the diameter (default 1e-3)"));
+    }
+    let limit = settings.blow_up_overlap;
+    if !(limit > 0.0 && limit <= 1.0) {
+        return Err(bad("blow_up_overlap", limit, "must lie in (0, 1] (fraction of the diameter, default 0.1)"));
+    }
+    Ok(())
+}

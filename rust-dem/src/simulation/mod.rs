@@ -1,0 +1,13 @@
+//! The DEM run: settings, the step loop ([`Simulation`]), the particle-pair and particle-wall
+//! force passes, the wall set, diagnostics.
+
+mod diagnostics;
+mod engine;
+mod pair_forces;
+mod settings;
+mod wall_forces;
+
+pub use engine::Simulation;
+pub use pair_forces::OverlapRecord;
+pub use settings::DemSettings;
+pub use wall_forces::WallHistoryEntry;

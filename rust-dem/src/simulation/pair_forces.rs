@@ -1,0 +1,176 @@
+//! Particle-particle contact forces over the half neighbour list, Newton's third law applied
+//! exactly: each pair is evaluated once and the negated force goes to the partner.
+//!
+//! The contact law is evaluated from the side of the storage owner `i` with the history
+//! converted from the lower-stable-id side; the contact model is exactly antisymmetric (see
+//! [`crate::contact::contact_model`]), so the pair force does not depend on which particle owns
+//! the pair, i.e. not on the storage order.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::contact::{ContactGeometry, ContactHistory, ContactModel, PairTable, RollingModel};
+
+/// Read-only views of the particle arrays the force passes need.
+#[derive(Clone, Copy)]
+pub struct ParticleView<'a> {
+    /// Centre positions, m.
+    pub position: &'a [Vector3<f64>],
+    /// Velocities, m/s.
+    pub velocity: &'a [Vector3<f64>],
+    /// Angular velocities, rad/s.
+    pub angular_velocity: &'a [Vector3<f64>],
+    /// Radii, m.
+    pub radius: &'a [f64],
+    /// Masses, kg.
+    pub mass: &'a [f64],
+    /// Moments of inertia, kg m^2.
+    pub inertia: &'a [f64],
+    /// Stable ids.
+    pub id: &'a [u64],
+    /// Material indices.
+    pub material: &'a [u16],
+}
+
+/// Largest overlap seen in a pass.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OverlapRecord {
+    /// Overlap divided by the smaller diameter (pair) or the diameter (wall).
+    pub ratio: f64,
+    /// Storage index of the particle (the smaller diameter one for a pair).
+    pub index: usize,
+    /// Storage index of the partner particle, or `None` for a wall contact.
+    pub partner: Option<usize>,
+    /// Wall index for a wall contact.
+    pub wall: Option<usize>,
+}
+
+impl Default for OverlapRecord {
+    fn default() -> Self {
+        Self { ratio: 0.0, index: usize::MAX, partner: None, wall: None }
+    }
+}
+
+impl OverlapRecord {
+    /// The larger of two records; ties go to the lower particle index, so the result does not
+    /// depend on how the work was split.
+    pub fn max(self, other: Self) -> Self {
+        if other.ratio > self.ratio || (other.ratio == self.ratio && other.index < self.index) {
+            other
+        } else {
+            self
+        }
+    }
+}
+
+/// Read-only inputs of the pair pass.
+pub struct PairPass<'a> {
+    /// Particle state (read only).
+    pub particles: ParticleView<'a>,
+    /// CSR offsets of the half list.
+    pub offsets: &'a [u32],
+    /// Partner indices of the half list.
+    pub partner: &'a [u32],
+    /// Contact law.
+    pub model: &'a ContactModel,
+    /// Material pair table.
+    pub table: &'a PairTable,
+    /// Time step, s.
+    pub dt: f64,
+}
+
+impl PairPass<'_> {
+    /// Accumulates the contact forces of the pairs owned by `owners` into `force` / `torque`,
+    /// whose entry 0 is particle `base`; `tangential` / `rolling` hold the history of exactly these
+    /// pairs (`rolling` may be empty when no rolling history is kept). Returns the largest overlap.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run(
+        &self,
+        owners: std::ops::Range<usize>,
+        base: usize,
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+        rolling: &mut [Vector3<f64>],
+    ) -> OverlapRecord {
+        let s = &self.particles;
+        let keep_rolling = !rolling.is_empty();
+        let epsd = self.model.rolling == RollingModel::Epsd;
+        let first_pair = self.offsets[owners.start] as usize;
+        let mut record = OverlapRecord::default();
+        for i in owners {
+            let xi = s.position[i];
+            let vi = s.velocity[i];
+            let wi = s.angular_velocity[i];
+            let ri = s.radius[i];
+            let mi = s.mass[i];
+            let idi = s.id[i];
+            let mat_i = s.material[i];
+            let mut fi = Vector3::zeros();
+            let mut ti = Vector3::zeros();
+            for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                let j = self.partner[k] as usize;
+                let local = k - first_pair;
+                let d = xi - s.position[j];
+                let rj = s.radius[j];
+                let reach = ri + rj;
+                let distance_squared = d.norm_squared();
+                if distance_squared >= reach * reach {
+                    // Not touching: the contact (if any) has ended, its history is forgotten.
+                    tangential[local] = Vector3::zeros();
+                    if keep_rolling {
+                        rolling[local] = Vector3::zeros();
+                    }
+                    continue;
+                }
+                let distance = distance_squared.sqrt();
+                let n = d / distance;
+                let overlap = reach - distance;
+                let mj = s.mass[j];
+                let wj = s.angular_velocity[j];
+                let relative_velocity = vi - s.velocity[j] - (wi * ri + wj * rj).cross(&n);
+                // History is stored from the lower-id side; convert to i's side and back.
+                let sign = if idi < s.id[j] { 1.0 } else { -1.0 };
+                let mut history = ContactHistory {
+                    tangential_spring: tangential[local] * sign,
+                    rolling_spring: if keep_rolling { rolling[local] * sign } else { Vector3::zeros() },
+                };
+                let rolling_inertia = if epsd {
+                    crate::contact::rolling_inertia_of_pair(s.inertia[i], mi, ri, Some((s.inertia[j], mj, rj)))
+                } else {
+                    0.0
+                };
+                let geometry = ContactGeometry {
+                    normal: n,
+                    overlap,
+                    effective_radius: ri * rj / reach,
+                    effective_mass: mi * mj / (mi + mj),
+                    relative_velocity,
+                    relative_angular_velocity: wi - wj,
+                    rolling_inertia,
+                    dt: self.dt,
+                };
+                let props = self.table.pair(mat_i, s.material[j]);
+                let result = self.model.force(props, &geometry, &mut history);
+                tangential[local] = history.tangential_spring * sign;
+                if keep_rolling {
+                    rolling[local] = history.rolling_spring * sign;
+                }
+                let moment = n.cross(&result.force);
+                fi += result.force;
+                ti += result.rolling_torque - moment * ri;
+                let jl = j - base;
+                force[jl] -= result.force;
+                torque[jl] -= result.rolling_torque + moment * rj;
+                let ratio = overlap / (2.0 * ri.min(rj));
+                if ratio > record.ratio {
+                    let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
+                    record = OverlapRecord { ratio, index, partner: Some(partner), wall: None };
+                }
+            }
+            force[i - base] += fi;
+            torque[i - base] += ti;
+        }
+        record
+    }
+}
