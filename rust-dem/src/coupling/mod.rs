@@ -1,1 +1,21 @@
-//! coupling (being written).
+//! Coupling to the OpenFOAM mesh: the mesh copy, point location, void-fraction mapping
+//! (eq. 13 weights), smoothing (eq. 14), drag correlations and other fluid forces (eq. 12), fluid
+//! values at particles and the exchange fields of the implicit drag with their momentum balance.
+
+mod coupling_error;
+pub mod drag;
+mod exchange;
+pub mod fluid_forces;
+mod interpolate;
+mod locate;
+mod mesh;
+pub mod mesh_builder;
+mod smoothing;
+pub mod void_fraction;
+
+pub use coupling_error::{CouplingError, CouplingResult};
+pub use exchange::{assemble_exchange, drag_forces, momentum_balance, ExchangeFields, MomentumBalance};
+pub use interpolate::{interpolate, InterpolationScheme};
+pub use locate::CellLocator;
+pub use mesh::{face_centre_and_area, FoamMesh, MeshArrays, Patch, PatchInfo, PatchKind, WallTriangle};
+pub use smoothing::{face_weights, FaceWeightScheme, Smoothing, SmoothingOperator, SmoothingReport, SMOOTHING_TOLERANCE};

@@ -1,0 +1,110 @@
+//! Fluid values at particle positions, from OpenFOAM's cell values.
+//!
+//! Three schemes (`interpolation` in demProperties):
+//! - `mappingWeights` (default): phi_i = sum_j w_ij phi_j with the particle's own mapping weights
+//!   (eq. 13). With the drag made implicit through Ksl this is what makes the momentum exchange
+//!   exact: the drag on the particles then equals minus the exchange term integrated over the mesh
+//!   to round-off (see `exchange`). For the centre model it is the cell value.
+//! - `cell`: the value of the cell holding the particle centre (first order, exact Newton's third
+//!   law only with the centre model).
+//! - `inverseDistance`: the centre cell and its face neighbours weighted by 1/|x - C_k| (exact at
+//!   cell centres, continuous between them; smoother velocities seen by the particles, but the
+//!   exchanged momentum no longer balances to round-off - the mismatch is what `exchange` reports).
+//!
+//! The OpenFOAM `cellPoint` scheme (tet-decomposed linear interpolation from point values) is not
+//! implemented.
+
+use std::ops::{Add, Mul};
+
+use nalgebra::Vector3;
+
+use super::coupling_error::{CouplingError, CouplingResult};
+use super::mesh::FoamMesh;
+use super::void_fraction::ParticleCellWeights;
+
+/// How fluid values are brought to the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InterpolationScheme {
+    /// Weighted with the mapping weights w_ij (default).
+    MappingWeights,
+    /// The centre cell's value.
+    Cell,
+    /// Inverse-distance over the centre cell and its face neighbours.
+    InverseDistance,
+}
+
+impl InterpolationScheme {
+    /// Valid names.
+    pub const NAMES: [&'static str; 3] = ["mappingWeights", "cell", "inverseDistance"];
+
+    /// The scheme for a name; an unknown name lists the valid ones.
+    pub fn from_name(name: &str) -> CouplingResult<Self> {
+        match name {
+            "mappingWeights" => Ok(Self::MappingWeights),
+            "cell" => Ok(Self::Cell),
+            "inverseDistance" => Ok(Self::InverseDistance),
+            _ => Err(CouplingError::UnknownModel {
+                entry: "interpolation".to_string(),
+                name: name.to_string(),
+                valid: Self::NAMES.join(", "),
+            }),
+        }
+    }
+}
+
+/// Interpolates a per-cell field to the particles. `zero` is the field's zero (0.0 or
+/// `Vector3::zeros()`), returned for a particle outside the mesh (no cell, no weights).
+#[allow(clippy::too_many_arguments)]
+pub fn interpolate<T>(
+    scheme: InterpolationScheme,
+    mesh: &FoamMesh,
+    weights: &ParticleCellWeights,
+    centre_cells: &[Option<usize>],
+    positions: &[Vector3<f64>],
+    field: &[T],
+    zero: T,
+) -> CouplingResult<Vec<T>>
+where
+    T: Copy + Add<Output = T> + Mul<f64, Output = T>,
+{
+    if field.len() != mesh.n_cells() {
+        return Err(CouplingError::LengthMismatch { what: "field to interpolate".to_string(), got: field.len(), expected: mesh.n_cells() });
+    }
+    let n_particles = positions.len();
+    if centre_cells.len() != n_particles || weights.n_particles() != n_particles {
+        return Err(CouplingError::LengthMismatch {
+            what: "particle cells / weights".to_string(),
+            got: centre_cells.len().min(weights.n_particles()),
+            expected: n_particles,
+        });
+    }
+    let centres = mesh.cell_centres();
+    let values = (0..n_particles)
+        .map(|particle| match scheme {
+            InterpolationScheme::MappingWeights => {
+                let (cells, cell_weights) = weights.particle(particle);
+                cells.iter().zip(cell_weights).fold(zero, |sum, (&cell, &weight)| sum + field[cell] * weight)
+            }
+            InterpolationScheme::Cell => centre_cells[particle].map_or(zero, |cell| field[cell]),
+            InterpolationScheme::InverseDistance => match centre_cells[particle] {
+                None => zero,
+                Some(cell) => {
+                    let position = positions[particle];
+                    let distance = (position - centres[cell]).norm();
+                    if distance <= 1e-12 * mesh.cell_volumes()[cell].cbrt() {
+                        return field[cell];
+                    }
+                    let mut sum = field[cell] * (1.0 / distance);
+                    let mut total = 1.0 / distance;
+                    for &(neighbour, _) in mesh.cell_neighbours(cell) {
+                        let weight = 1.0 / (position - centres[neighbour]).norm().max(1e-300);
+                        sum = sum + field[neighbour] * weight;
+                        total += weight;
+                    }
+                    sum * (1.0 / total)
+                }
+            },
+        })
+        .collect();
+    Ok(values)
+}
