@@ -15,6 +15,7 @@ use nalgebra::Vector3;
 
 use super::coupling_error::{CouplingError, CouplingResult};
 use super::mesh::FoamMesh;
+use super::smoothing::SmoothingOperator;
 use super::void_fraction::ParticleCellWeights;
 
 /// The per-cell exchange fields of the implicit drag.
@@ -102,4 +103,123 @@ pub fn momentum_balance(
     let difference = (force_on_particles - exchange_integral).norm();
     let relative_mismatch = if scale > 0.0 { difference / scale } else { difference };
     Ok(MomentumBalance { force_on_particles, exchange_integral, relative_mismatch })
+}
+
+/// Smooths Ksl and each component of KslUs with `operator` (eq. 14); integrals are conserved.
+pub fn smooth_exchange(operator: &SmoothingOperator, fields: &ExchangeFields) -> CouplingResult<ExchangeFields> {
+    let (ksl, _) = operator.smooth(&fields.ksl, "Ksl")?;
+    let (ksl_us, _) = operator.smooth_vectors(&fields.ksl_us, "KslUs")?;
+    Ok(ExchangeFields { ksl, ksl_us })
+}
+
+/// The fluid velocity each particle sees for an exact momentum balance (m/s):
+/// u_i = sum_j w_ij U_j, or with smoothing u_i = sum_j w_ij U~_j where U~ is `fluid_velocity`
+/// smoothed by the same operator that smoothed Ksl and KslUs (see the module docs).
+pub fn balanced_fluid_velocity(
+    weights: &ParticleCellWeights,
+    fluid_velocity: &[Vector3<f64>],
+    smoothing: Option<&SmoothingOperator>,
+) -> CouplingResult<Vec<Vector3<f64>>> {
+    let smoothed;
+    let cell_velocity = match smoothing {
+        Some(operator) => {
+            smoothed = operator.smooth_vectors(fluid_velocity, "U seen by particles")?.0;
+            &smoothed
+        }
+        None => fluid_velocity,
+    };
+    Ok((0..weights.n_particles())
+        .map(|particle| {
+            let (cells, cell_weights) = weights.particle(particle);
+            cells.iter().zip(cell_weights).map(|(&cell, &weight)| weight * cell_velocity[cell]).sum()
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    //! Newton's third law between particles and fluid. Reference: the identity
+    //! sum_i beta_i (u_i - v_i) = sum_j V_j (Ksl_j U_j - KslUs_j) (module docs), which must hold to
+    //! round-off (1e-10 relative required by issue 4) with and without smoothing.
+    use super::*;
+    use crate::coupling::drag::{DragInput, DragModel};
+    use crate::coupling::mesh_builder::{box_mesh, BoxMeshSpec};
+    use crate::coupling::void_fraction::{void_fraction_from_solid, VoidFractionModel};
+    use crate::coupling::{interpolate, CellLocator, FaceWeightScheme, InterpolationScheme};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    struct Case {
+        mesh: FoamMesh,
+        mapping: crate::coupling::void_fraction::MappingResult,
+        positions: Vec<Vector3<f64>>,
+        velocities: Vec<Vector3<f64>>,
+        fluid: Vec<Vector3<f64>>,
+        beta: Vec<f64>,
+    }
+
+    fn case() -> Case {
+        let mut spec = BoxMeshSpec::regular([10, 10, 10], Vector3::zeros(), Vector3::repeat(0.02));
+        spec.perturbation = 0.2;
+        spec.split_prisms = true;
+        let mesh = box_mesh(&spec).expect("mesh");
+        let locator = CellLocator::new(&mesh);
+        let mut random = ChaCha8Rng::seed_from_u64(21);
+        let positions: Vec<Vector3<f64>> =
+            (0..300).map(|_| Vector3::new(random.gen_range(0.0..0.02), random.gen_range(0.0..0.02), random.gen_range(0.0..0.02))).collect();
+        let radii = vec![0.001; positions.len()];
+        let velocities: Vec<Vector3<f64>> =
+            (0..positions.len()).map(|_| Vector3::new(random.gen_range(-0.1..0.1), random.gen_range(-0.1..0.1), random.gen_range(-0.1..0.1))).collect();
+        let fluid: Vec<Vector3<f64>> =
+            (0..mesh.n_cells()).map(|_| Vector3::new(random.gen_range(-1.0..1.0), random.gen_range(-1.0..1.0), random.gen_range(0.0..2.0))).collect();
+        let mapping = VoidFractionModel::Divided.map(&mesh, &locator, &positions, &radii, &[]).expect("maps");
+        let eps = void_fraction_from_solid(&mesh, &mapping.solid_volume);
+        let eps_at_particles = interpolate(InterpolationScheme::MappingWeights, &mesh, &mapping.weights, &mapping.centre_cells, &positions, &eps, 0.0).expect("interp");
+        let fluid_at_particles = balanced_fluid_velocity(&mapping.weights, &fluid, None).expect("u");
+        let inputs: Vec<DragInput> = (0..positions.len())
+            .map(|i| DragInput {
+                diameter: 0.002,
+                void_fraction: eps_at_particles[i].clamp(0.3, 1.0),
+                fluid_density: 1.2,
+                fluid_viscosity: 1.8e-5,
+                slip_speed: (fluid_at_particles[i] - velocities[i]).norm(),
+            })
+            .collect();
+        let beta = DragModel::Gidaspow.beta_all(&inputs).expect("beta");
+        Case { mesh, mapping, positions, velocities, fluid, beta }
+    }
+
+    #[test]
+    fn balance_is_exact_without_smoothing() {
+        let c = case();
+        let exchange = assemble_exchange(&c.mesh, &c.mapping.weights, &c.beta, &c.velocities).expect("assemble");
+        let u = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, None).expect("u");
+        let forces = drag_forces(&c.beta, &u, &c.velocities);
+        let balance = momentum_balance(&c.mesh, &exchange, &c.fluid, &forces).expect("balance");
+        println!("no smoothing: relative mismatch {:.2e}", balance.relative_mismatch);
+        assert!(balance.relative_mismatch < 1e-12, "mismatch {:e}", balance.relative_mismatch);
+        assert!(balance.force_on_particles.norm() > 0.0);
+    }
+
+    #[test]
+    fn balance_is_exact_with_smoothing_when_the_velocity_is_smoothed_alike() {
+        let c = case();
+        let operator = SmoothingOperator::new(&c.mesh, 0.006, FaceWeightScheme::Orthogonal).expect("op");
+        let exchange = assemble_exchange(&c.mesh, &c.mapping.weights, &c.beta, &c.velocities).expect("assemble");
+        let smoothed = smooth_exchange(&operator, &exchange).expect("smooth");
+        let u = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, Some(&operator)).expect("u");
+        let forces = drag_forces(&c.beta, &u, &c.velocities);
+        let balance = momentum_balance(&c.mesh, &smoothed, &c.fluid, &forces).expect("balance");
+        println!("smoothing: relative mismatch {:.2e}", balance.relative_mismatch);
+        assert!(balance.relative_mismatch < 1e-10, "mismatch {:e}", balance.relative_mismatch);
+        // With the unsmoothed velocity the balance is off, and the check shows it.
+        let u_plain = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, None).expect("u");
+        let off = momentum_balance(&c.mesh, &smoothed, &c.fluid, &drag_forces(&c.beta, &u_plain, &c.velocities)).expect("balance");
+        println!("smoothed fields, unsmoothed velocity: relative mismatch {:.2e}", off.relative_mismatch);
+        assert!(off.relative_mismatch > 1e-6, "mismatch {:e}", off.relative_mismatch);
+        // Inverse-distance interpolation does not balance either.
+        let u_idw = interpolate(InterpolationScheme::InverseDistance, &c.mesh, &c.mapping.weights, &c.mapping.centre_cells, &c.positions, &c.fluid, Vector3::zeros()).expect("i");
+        let idw = momentum_balance(&c.mesh, &exchange, &c.fluid, &drag_forces(&c.beta, &u_idw, &c.velocities)).expect("balance");
+        assert!(idw.relative_mismatch > 1e-6);
+    }
 }

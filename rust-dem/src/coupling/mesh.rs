@@ -647,3 +647,74 @@ fn compute_geometry(
     }
     (centres, volumes, face_areas, face_centres)
 }
+
+#[cfg(test)]
+mod tests {
+    //! Validation of the bridge arrays. Reference: a single unit hexahedron written out by hand in
+    //! OpenFOAM's format (six boundary faces, owner 0, volume 1 m3, centre (0.5, 0.5, 0.5)).
+    use super::*;
+
+    fn unit_cube() -> (Vec<f64>, Vec<i32>, Vec<i32>) {
+        let points = vec![0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0., 0., 0., 1., 1., 0., 1., 1., 1., 1., 0., 1., 1.];
+        let faces = vec![0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 3, 7, 6, 2, 0, 4, 7, 3, 1, 2, 6, 5];
+        let offsets = vec![0, 4, 8, 12, 16, 20, 24];
+        (points, faces, offsets)
+    }
+
+    fn patches() -> Vec<PatchInfo> {
+        vec![PatchInfo { name: "walls".into(), start: 0, size: 6, type_name: "wall".into() }]
+    }
+
+    #[test]
+    fn geometry_of_a_unit_cube_and_its_wall_triangles() {
+        let (points, faces, offsets) = unit_cube();
+        let vectors: Vec<Vector3<f64>> = points.chunks(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect();
+        let face_lists: Vec<Vec<usize>> = offsets.windows(2).map(|w| faces[w[0] as usize..w[1] as usize].iter().map(|&p| p as usize).collect()).collect();
+        let mesh = FoamMesh::from_topology(vectors, &face_lists, vec![0; 6], vec![], &patches()).expect("valid");
+        assert!((mesh.cell_volumes()[0] - 1.0).abs() < 1e-14);
+        assert!((mesh.cell_centres()[0] - Vector3::repeat(0.5)).norm() < 1e-14);
+        // 6 quads -> 24 fan triangles, normals out of the domain, total area 6 m2.
+        let triangles = mesh.wall_triangles();
+        assert_eq!(triangles.len(), 24);
+        let mut area = 0.0;
+        for t in triangles {
+            let normal = 0.5 * (t.vertices[1] - t.vertices[0]).cross(&(t.vertices[2] - t.vertices[0]));
+            let centroid = (t.vertices[0] + t.vertices[1] + t.vertices[2]) / 3.0;
+            assert!(normal.dot(&(centroid - Vector3::repeat(0.5))) > 0.0);
+            area += normal.norm();
+        }
+        assert!((area - 6.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn inconsistent_arrays_are_refused_with_a_message() {
+        let (points, faces, offsets) = unit_cube();
+        let centres = [0.5, 0.5, 0.5];
+        let volumes = [1.0];
+        let areas = vec![0.0; 18];
+        let face_centres = vec![0.0; 18];
+        let good = MeshArrays {
+            points: &points,
+            face_points: &faces,
+            face_offsets: &offsets,
+            owner: &[0, 0, 0, 0, 0, 0],
+            neighbour: &[],
+            cell_centres: &centres,
+            cell_volumes: &volumes,
+            face_areas: &areas,
+            face_centres: &face_centres,
+        };
+        assert!(FoamMesh::from_bridge(good, &patches()).is_ok());
+        let bad_owner = MeshArrays { owner: &[0, 0, 0, 0, 0, 1], ..good };
+        let message = FoamMesh::from_bridge(bad_owner, &patches()).unwrap_err().to_string();
+        assert!(message.contains("owner[5] = 1 is out of range"), "{message}");
+        let bad_points = MeshArrays { points: &points[..23], ..good };
+        assert!(FoamMesh::from_bridge(bad_points, &patches()).unwrap_err().to_string().contains("multiple of 3"));
+        let bad_offsets = MeshArrays { face_offsets: &offsets[..6], ..good };
+        assert!(FoamMesh::from_bridge(bad_offsets, &patches()).unwrap_err().to_string().contains("face_offsets"));
+        let short_patch = vec![PatchInfo { name: "walls".into(), start: 0, size: 5, type_name: "wall".into() }];
+        assert!(FoamMesh::from_bridge(good, &short_patch).unwrap_err().to_string().contains("patches cover"));
+        let bad_volume = MeshArrays { cell_volumes: &[-1.0], ..good };
+        assert!(FoamMesh::from_bridge(bad_volume, &patches()).unwrap_err().to_string().contains("positive volume"));
+    }
+}

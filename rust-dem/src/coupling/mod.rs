@@ -14,7 +14,9 @@ mod smoothing;
 pub mod void_fraction;
 
 pub use coupling_error::{CouplingError, CouplingResult};
-pub use exchange::{assemble_exchange, drag_forces, momentum_balance, ExchangeFields, MomentumBalance};
+pub use exchange::{
+    assemble_exchange, balanced_fluid_velocity, drag_forces, momentum_balance, smooth_exchange, ExchangeFields, MomentumBalance,
+};
 pub use interpolate::{interpolate, InterpolationScheme};
 pub use locate::CellLocator;
 pub use mesh::{face_centre_and_area, FoamMesh, MeshArrays, Patch, PatchInfo, PatchKind, WallTriangle};
