@@ -12,8 +12,10 @@
 //!   (as in LIGGGHTS and Di Renzo & Di Maio 2004; for two equal materials G* = G / (2 (2 - nu)))
 //! - restitution, friction and rolling friction: harmonic mean 2 a_i a_j / (a_i + a_j)
 //!   (zero when either is zero: a frictionless wall makes every contact with it frictionless)
-//! - damping factor beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992; beta = 0 for e = 1,
-//!   beta < 0 otherwise).
+//! - damping factor beta <= 0 from the pair restitution: by default calibrated so that the
+//!   clamped Hertz contact realises e ([`RestitutionDamping::Calibrated`], see
+//!   restitution_calibration.rs); or beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992,
+//!   LIGGGHTS; [`RestitutionDamping::Tsuji`]). beta = 0 for e = 1.
 //!
 //! Usage (entries of one material, SI units):
 //!
@@ -28,6 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::restitution_calibration::RestitutionDamping;
 use crate::error::DemError;
 
 /// Mechanical properties of one material (a particle species or a wall).
@@ -100,7 +103,7 @@ pub struct PairProps {
     pub effective_shear_modulus: f64,
     /// Pair coefficient of restitution e, dimensionless.
     pub restitution: f64,
-    /// Damping factor beta = ln e / sqrt(ln^2 e + pi^2), dimensionless, in (-1, 0].
+    /// Damping factor beta, dimensionless, <= 0 (see [`RestitutionDamping`]).
     pub damping_factor: f64,
     /// Pair sliding friction coefficient mu, dimensionless.
     pub friction: f64,
@@ -109,8 +112,14 @@ pub struct PairProps {
 }
 
 impl PairProps {
-    /// Parameters of the pair of materials `a` and `b` with the mixing rules of the module docs.
+    /// Parameters of the pair of materials `a` and `b` with the mixing rules of the module docs
+    /// and the default (calibrated) damping.
     pub fn from_materials(a: &Material, b: &Material) -> Self {
+        Self::from_materials_with(a, b, RestitutionDamping::default())
+    }
+
+    /// As [`Self::from_materials`] with the given derivation of beta from e.
+    pub fn from_materials_with(a: &Material, b: &Material, damping: RestitutionDamping) -> Self {
         let effective_youngs_modulus = 1.0
             / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus
                 + (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
@@ -123,7 +132,7 @@ impl PairProps {
             effective_youngs_modulus,
             effective_shear_modulus,
             restitution,
-            damping_factor: damping_factor_from_restitution(restitution),
+            damping_factor: damping.damping_factor(restitution),
             friction: harmonic_mean(a.friction, b.friction),
             rolling_friction: harmonic_mean(a.rolling_friction, b.rolling_friction),
         }
@@ -149,12 +158,19 @@ fn harmonic_mean(a: f64, b: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PairTable {
     material_count: usize,
+    damping: RestitutionDamping,
     props: Vec<PairProps>,
 }
 
 impl PairTable {
-    /// Checks every material (errors name `materials[i].entry`) and builds the pair table.
+    /// Checks every material (errors name `materials[i].entry`) and builds the pair table with
+    /// the default (calibrated) restitution damping.
     pub fn new(materials: &[Material]) -> Result<Self, DemError> {
+        Self::with_damping(materials, RestitutionDamping::default())
+    }
+
+    /// As [`Self::new`] with the given derivation of beta from the restitution.
+    pub fn with_damping(materials: &[Material], damping: RestitutionDamping) -> Result<Self, DemError> {
         if materials.is_empty() {
             return Err(DemError::InvalidEntry {
                 entry: "materials".into(),
@@ -174,12 +190,28 @@ impl PairTable {
         }
         let n = materials.len();
         let mut props = Vec::with_capacity(n * n);
+        // The calibration costs about a millisecond per distinct restitution: reuse it.
+        let mut known: Vec<(f64, f64)> = Vec::new();
         for a in materials {
             for b in materials {
-                props.push(PairProps::from_materials(a, b));
+                let mut pair = PairProps::from_materials_with(a, b, RestitutionDamping::Tsuji);
+                pair.damping_factor = match known.iter().find(|(e, _)| *e == pair.restitution) {
+                    Some(&(_, beta)) => beta,
+                    None => {
+                        let beta = damping.damping_factor(pair.restitution);
+                        known.push((pair.restitution, beta));
+                        beta
+                    }
+                };
+                props.push(pair);
             }
         }
-        Ok(Self { material_count: n, props })
+        Ok(Self { material_count: n, damping, props })
+    }
+
+    /// How beta was derived from the restitution.
+    pub fn damping(&self) -> RestitutionDamping {
+        self.damping
     }
 
     /// Number of materials.
@@ -225,10 +257,11 @@ impl PairTable {
         };
         probe.validate(&name)?;
         let n = self.material_count;
+        let beta = self.damping.damping_factor(restitution);
         for (i, j) in [(a as usize, b as usize), (b as usize, a as usize)] {
             let p = &mut self.props[i * n + j];
             p.restitution = restitution;
-            p.damping_factor = damping_factor_from_restitution(restitution);
+            p.damping_factor = beta;
             p.friction = friction;
             p.rolling_friction = rolling_friction;
         }
@@ -256,7 +289,8 @@ mod tests {
         // Reference: for equal materials E* = E / (2 (1 - nu^2)) and G* = G / (2 (2 - nu))
         // (Hertz and Mindlin; Di Renzo & Di Maio 2004, eqs. for identical spheres).
         let m = glass();
-        let p = PairProps::from_materials(&m, &m);
+        let p = PairProps::from_materials_with(&m, &m, RestitutionDamping::Tsuji);
+        assert_eq!(p.damping_factor, damping_factor_from_restitution(0.9));
         let e_star = m.youngs_modulus / (2.0 * (1.0 - 0.25 * 0.25));
         let g_star = m.shear_modulus() / (2.0 * (2.0 - 0.25));
         assert!((p.effective_youngs_modulus / e_star - 1.0).abs() < 1e-14);

@@ -7,6 +7,7 @@
 pub mod contact_model;
 pub mod material;
 pub mod normal_hertz;
+pub mod restitution_calibration;
 pub mod rolling_constant_torque;
 pub mod rolling_epsd;
 pub mod tangential_mindlin;
@@ -16,3 +17,4 @@ pub use contact_model::{
     NormalModel, RollingModel, TangentialModel,
 };
 pub use material::{damping_factor_from_restitution, Material, PairProps, PairTable};
+pub use restitution_calibration::{calibrated_damping_factor, hertz_restitution, RestitutionDamping};

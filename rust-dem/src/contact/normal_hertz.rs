@@ -6,7 +6,7 @@
 //!   F_n   = max(0, 4/3 E* sqrt(R*) delta^{3/2} - gamma_n v_n)        along n (towards i)
 //!   S_n   = 2 E* sqrt(R* delta)                 (tangent stiffness dF/d delta)
 //!   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)    (>= 0)
-//!   beta  = ln e / sqrt(ln^2 e + pi^2)
+//!   beta  <= 0 from e: calibrated (default) or ln e / sqrt(ln^2 e + pi^2) (`tsuji`)
 //! ```
 //!
 //! Symbols: delta overlap (m), R* effective radius (m), m* effective mass (kg), E* effective
@@ -16,18 +16,21 @@
 //! The total force is clamped at zero: a fast-separating damped contact would otherwise pull the
 //! particles together near the end of the contact.
 //!
-//! Known bias: beta is derived from the linear spring-dashpot, so with the Hertz spring the
-//! realised restitution differs from e (it is independent of the impact speed, because the
-//! damping grows as delta^{1/4}; Antypov & Elliott 2011, EPL 94, 50004). The clamp at zero adds a
-//! second, small shift. The bias is measured and tested exactly in tests/chung_ooi.rs.
+//! Known bias: with beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji, LIGGGHTS) this law realises e
+//! exactly only without the clamp; with the clamp the realised restitution is too high for small
+//! e (0.397 for e = 0.3, 0.550 for 0.5, 0.718 for 0.7, 0.902 for 0.9). The default
+//! [`crate::contact::RestitutionDamping::Calibrated`] damping factor removes this bias (realised
+//! e within 1e-5 of the input, independent of the impact speed; restitution_calibration.rs).
+//! Both are tested against the engine in tests/chung_ooi.rs.
 //!
 //! References:
 //! - Tsuji, Tanaka & Ishida (1992) Powder Technol. 71, 239-250.
 //! - Di Renzo & Di Maio (2004) Chem. Eng. Sci. 59, 525-541.
 //! - Antypov & Elliott (2011) EPL 94, 50004.
+//! - Thornton, Cummins & Cleary (2013) Powder Technol. 233, 30-46.
 //!
 //! Usage: parameters come from the material pair ([`PairProps`]): `youngs_modulus`,
-//! `poisson_ratio` (-> E*) and `restitution` (-> beta); no entry of its own.
+//! `poisson_ratio` (-> E*) and `restitution` (-> beta, see `restitution_damping`).
 
 use super::material::PairProps;
 
@@ -68,6 +71,7 @@ pub fn hertz_normal_force(
 mod tests {
     use super::*;
     use crate::contact::material::{Material, PairProps};
+    use crate::contact::RestitutionDamping;
 
     fn props(restitution: f64) -> PairProps {
         let m = Material {
@@ -78,7 +82,7 @@ mod tests {
             friction: 0.0,
             rolling_friction: 0.0,
         };
-        PairProps::from_materials(&m, &m)
+        PairProps::from_materials_with(&m, &m, RestitutionDamping::Tsuji)
     }
 
     #[test]
