@@ -175,3 +175,30 @@ fn particles_outside_are_reported_not_lost() {
     assert!(bound_solid_volume(&mesh, &mut solid, 0.4).is_err());
     assert!(VoidFractionModel::from_name("cube").unwrap_err().to_string().contains("centre, divided"));
 }
+
+#[test]
+fn mesh_coupling_pipeline_conserves_and_bounds() {
+    use rust_dem::coupling::{CouplingSettings, MeshCoupling, Smoothing};
+    // The whole step-2/3 pipeline (map, smooth with lambda = 3 d_p, bound) on cells of 0.5 d_p.
+    let eps_min = 0.35;
+    let settings = CouplingSettings {
+        void_fraction_model: VoidFractionModel::Divided,
+        smoothing: Smoothing::from_name("diffusion", None, 0.002).expect("valid"),
+        void_fraction_min: eps_min,
+        face_weights: FaceWeightScheme::Orthogonal,
+    };
+    let coupling = MeshCoupling::new(mesh([12, 12, 12], 0.012, true), settings).expect("builds");
+    let (positions, radii) = particles(120, 0.012, 0.002, 8);
+    let expected = particle_volume(&radii);
+    let mapped = coupling.map_particles(&positions, &radii, &[]).expect("maps");
+    let volumes = coupling.mesh().cell_volumes();
+    let solid: f64 = mapped.void_fraction.iter().zip(volumes).map(|(e, v)| (1.0 - e) * v).sum();
+    let relative = ((solid - expected) / expected).abs();
+    let lowest = mapped.void_fraction.iter().cloned().fold(f64::MAX, f64::min);
+    println!("pipeline: relative volume error {relative:.2e}, min eps {lowest:.4}, moved {:.3e} m3", mapped.bounding.moved_volume);
+    assert!(relative < 1e-12);
+    assert!(lowest >= eps_min - 1e-14 && mapped.void_fraction.iter().all(|e| *e <= 1.0 + 1e-14));
+    // Second step with the centre cells as hints gives the same field.
+    let again = coupling.map_particles(&positions, &radii, &mapped.mapping.centre_cells).expect("maps");
+    assert_eq!(again.void_fraction, mapped.void_fraction);
+}

@@ -10,6 +10,7 @@ mod interpolate;
 mod locate;
 mod mesh;
 pub mod mesh_builder;
+mod mesh_coupling;
 mod smoothing;
 pub mod void_fraction;
 
@@ -19,5 +20,6 @@ pub use exchange::{
 };
 pub use interpolate::{interpolate, InterpolationScheme};
 pub use locate::CellLocator;
+pub use mesh_coupling::{CouplingSettings, MappedParticles, MeshCoupling};
 pub use mesh::{face_centre_and_area, FoamMesh, MeshArrays, Patch, PatchInfo, PatchKind, WallTriangle};
 pub use smoothing::{face_weights, FaceWeightScheme, Smoothing, SmoothingOperator, SmoothingReport, SMOOTHING_TOLERANCE};

@@ -288,7 +288,8 @@ impl SmoothingOperator {
                 direction[cell] = preconditioned[cell] + ratio * direction[cell];
             }
         }
-        if !(relative_residual <= SMOOTHING_TOLERANCE) {
+        // Written so that a NaN residual also fails.
+        if relative_residual.is_nan() || relative_residual > SMOOTHING_TOLERANCE {
             return Err(CouplingError::SmoothingNotConverged {
                 field: name.to_string(),
                 residual: relative_residual,

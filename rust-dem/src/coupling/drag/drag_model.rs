@@ -111,3 +111,54 @@ fn check_input(input: &DragInput, particle: usize) -> CouplingResult<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    //! Checks of the correlations against their published limits.
+    use super::*;
+
+    fn input(void_fraction: f64, slip_speed: f64) -> DragInput {
+        DragInput { diameter: 1e-3, void_fraction, fluid_density: 1000.0, fluid_viscosity: 1e-3, slip_speed }
+    }
+
+    #[test]
+    fn ergun_branch_reproduces_the_ergun_pressure_drop() {
+        // Reference: Ergun (1952), dp/L = 150 mu U (1-eps)^2 / (eps^3 d^2) + 1.75 rho U^2 (1-eps) / (eps^3 d)
+        // with superficial U. In model A the fluid balance is eps dp/dx = n beta u, n = (1-eps)/V_p,
+        // u = U/eps the interstitial velocity.
+        let (eps, superficial) = (0.4, 0.01);
+        let drag = input(eps, superficial / eps);
+        let beta = DragModel::Gidaspow.beta(&drag, 0).expect("beta");
+        let from_beta = (1.0 - eps) / drag.particle_volume() * beta * (superficial / eps) / eps;
+        let ergun = 150.0 * 1e-3 * superficial * (1.0 - eps).powi(2) / (eps.powi(3) * 1e-6)
+            + 1.75 * 1000.0 * superficial * superficial * (1.0 - eps) / (eps.powi(3) * 1e-3);
+        assert!((from_beta - ergun).abs() < 1e-12 * ergun, "{from_beta} vs {ergun}");
+    }
+
+    #[test]
+    fn single_sphere_limits() {
+        // Reference: Stokes drag 3 pi mu d for Re -> 0 (Schiller-Naumann, Wen-Yu at eps = 1,
+        // Beetstra at eps = 1), Dallavalle's 23.04/Re limit for Di Felice: 2.88 pi mu d.
+        let stokes = 3.0 * std::f64::consts::PI * 1e-3 * 1e-3;
+        let slow = input(1.0, 1e-12);
+        for model in [DragModel::SchillerNaumann, DragModel::Gidaspow, DragModel::Beetstra] {
+            let beta = model.beta(&slow, 0).expect("beta");
+            assert!((beta / stokes - 1.0).abs() < 1e-6, "{}: {}", model.name(), beta / stokes);
+        }
+        let di_felice = DragModel::DiFelice.beta(&slow, 0).expect("beta");
+        assert!((di_felice / stokes - 23.04 / 24.0).abs() < 1e-5, "{}", di_felice / stokes);
+        // Wen-Yu at eps = 1 is Schiller-Naumann at any Re.
+        for speed in [0.01, 0.1, 1.0, 10.0] {
+            let a = DragModel::Gidaspow.beta(&input(1.0, speed), 0).expect("beta");
+            let b = DragModel::SchillerNaumann.beta(&input(1.0, speed), 0).expect("beta");
+            assert!((a - b).abs() < 1e-12 * b);
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_naming_the_particle() {
+        let message = DragModel::DiFelice.beta(&input(0.0, 1.0), 17).unwrap_err().to_string();
+        assert!(message.contains("particle 17") && message.contains("void fraction"), "{message}");
+        assert!(DragModel::Beetstra.beta(&input(0.5, f64::NAN), 0).is_err());
+    }
+}
