@@ -1,0 +1,57 @@
+// Interface capturing, chosen per alpha field in system/fvSolution:
+//     solvers { "alpha.water.*" { interfaceMethod isoAdvector; ... } }
+// isoAdvector (default; entries as interIsoFoam) or MULES (as interFoam)
+const wordList interfaceMethods({"isoAdvector", "MULES"});
+word interfaceMethod("none");
+
+autoPtr<porousIsoAdvection> advector;
+
+// MULES flux of alpha from the previous time step, and the compression
+// correction of the previous iteration (alphaApplyPrevCorr)
+surfaceScalarField alphaPhi10
+(
+    IOobject
+    (
+        "alphaPhi10",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    mesh,
+    dimensionedScalar(phi.dimensions(), Zero)
+);
+tmp<surfaceScalarField> talphaPhi1Corr0;
+
+if (twoPhase)
+{
+    volScalarField& alpha1 = mixturePtr->alpha1();
+    mesh.setFluxRequired(alpha1.name());
+
+    const dictionary& alphaDict = mesh.solverDict(alpha1.name());
+
+    interfaceMethod =
+        alphaDict.lookupOrDefault<word>("interfaceMethod", "isoAdvector");
+
+    if (!interfaceMethods.found(interfaceMethod))
+    {
+        FatalIOErrorInFunction(alphaDict)
+            << "system/fvSolution: entry 'interfaceMethod' of solvers/"
+            << alpha1.name() << " is '" << interfaceMethod
+            << "', which is not a known interface-capturing method" << nl
+            << "    Valid choices: isoAdvector, MULES" << nl
+            << exit(FatalIOError);
+    }
+
+    Info<< "Interface capturing: " << interfaceMethod
+        << " (void-fraction aware)" << nl << endl;
+
+    if (interfaceMethod == "isoAdvector")
+    {
+        advector.reset(new porousIsoAdvection(alpha1, phi, U));
+    }
+    else
+    {
+        alphaPhi10 = phi*fvc::interpolate(alpha1);
+    }
+}

@@ -1,0 +1,164 @@
+/*---------------------------------------------------------------------------*\
+  =========                 |
+  \\      /  F ield         | demIsoFoam: CFD-DEM-VOF with OpenFOAM and rust-dem
+   \\    /   O peration     |
+    \\  /    A nd           |
+     \\/     M anipulation  |
+-------------------------------------------------------------------------------
+License
+    GPL-3.0-or-later; see LICENSE at the top of the repository.
+
+Class
+    Foam::demProperties
+
+Description
+    The settings of constant/demProperties, read with OpenFOAM's dictionary
+    parser, checked, printed (defaults included) and handed to the Rust side
+    as dem::CouplingSettings.
+
+    The file is optional: without it the case is a plain (porous) VoF case
+    and every setting takes its default. With it, `coupling` is required.
+    Every keyword is checked against the known set, so a misspelt entry stops
+    the run instead of being silently replaced by its default.
+
+Usage
+    \verbatim
+    coupling            twoWay;     // off | oneWay | twoWay
+    voidFractionModel   divided;    // centre | divided
+    voidFractionMin     0.3;        // eps_min, 0 < value < 1
+    smoothing
+    {
+        type            diffusion;  // none | diffusion
+        length          7.5e-3;     // lambda (m), > 0 for diffusion
+    }
+    demTimeStepFraction 0.2;        // chi of eq. 17, 0 < value <= 0.5
+    particles { ... }               // issue 4; accepted, not read yet
+    \endverbatim
+
+    \table
+        Property            | Description                      | Default
+        coupling            | off, oneWay, twoWay              | required
+        voidFractionModel   | centre, divided                  | centre
+        voidFractionMin     | lower bound of mapped eps        | 0.3
+        smoothing/type      | none, diffusion                  | none
+        smoothing/length    | smoothing length lambda (m)      | 0
+        demTimeStepFraction | dt_DEM/dt_Rayleigh (eq. 17)      | 0.2
+    \endtable
+
+    voidFractionMin 0.3 lies below random close packing (eps about 0.36), so
+    it only acts on cells over-filled by the mapping.
+
+SourceFiles
+    demProperties.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef demProperties_H
+#define demProperties_H
+
+#include "IOdictionary.H"
+#include "fvMesh.H"
+#include "wordList.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+/*---------------------------------------------------------------------------*\
+                        Class demProperties Declaration
+\*---------------------------------------------------------------------------*/
+
+class demProperties
+{
+    // Private data
+
+        //- True when constant/demProperties exists
+        bool found_;
+
+        //- The file (for messages)
+        fileName file_;
+
+        word coupling_;
+        word voidFractionModel_;
+        scalar voidFractionMin_;
+        word smoothingType_;
+        scalar smoothingLength_;
+        scalar demTimeStepFraction_;
+
+
+    // Private Member Functions
+
+        //- FatalIOError unless every keyword of dict is in valid
+        static void checkKeywords
+        (
+            const dictionary& dict,
+            const wordList& valid
+        );
+
+        //- A word entry that must be one of choices
+        static word readChoice
+        (
+            const dictionary& dict,
+            const word& key,
+            const wordList& choices,
+            const word& deflt,
+            const bool required
+        );
+
+        //- A scalar entry in (min, max] or (min, max)
+        static scalar readBounded
+        (
+            const dictionary& dict,
+            const word& key,
+            const scalar deflt,
+            const scalar min,
+            const scalar max,
+            const bool maxIncluded,
+            const string& valid
+        );
+
+
+public:
+
+    // Constructors
+
+        //- Read <case>/constant/demProperties if present
+        explicit demProperties(const fvMesh& mesh);
+
+
+    // Member Functions
+
+        bool found() const { return found_; }
+
+        //- off, oneWay or twoWay
+        const word& coupling() const { return coupling_; }
+
+        //- True unless coupling is off
+        bool coupled() const { return coupling_ != "off"; }
+
+        const word& voidFractionModel() const { return voidFractionModel_; }
+
+        scalar voidFractionMin() const { return voidFractionMin_; }
+
+        const word& smoothingType() const { return smoothingType_; }
+
+        //- Smoothing length lambda (m)
+        scalar smoothingLength() const { return smoothingLength_; }
+
+        scalar demTimeStepFraction() const { return demTimeStepFraction_; }
+
+        //- Print every setting in effect, defaults included
+        void print(Ostream& os) const;
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //
