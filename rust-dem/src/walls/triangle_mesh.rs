@@ -352,6 +352,21 @@ impl TriangleMesh {
                 if distance >= radius {
                     return None;
                 }
+                if plane_distance.abs() >= distance * (1.0 - 1e-12) {
+                    // The centre projects onto the boundary of the face (e.g. the diagonal shared
+                    // by the two triangles of a flat quad): a face contact, with the exact face
+                    // normal rather than a rounded (centre - point) direction.
+                    let side = if plane_distance < 0.0 { -n } else { n };
+                    return Some(WallContact {
+                        normal: side,
+                        overlap: radius - plane_distance.abs(),
+                        point: centre - n * plane_distance,
+                        wall_velocity: self.velocity,
+                        feature: t as u64,
+                        kind: WallFeature::Face,
+                        material: self.material,
+                    });
+                }
                 let normal = if distance > 0.0 { offset / distance } else { n };
                 let kind = if matches!(region, TriangleRegion::Edge(_)) {
                     WallFeature::Edge
@@ -466,14 +481,15 @@ mod tests {
             mesh.append_contacts(2, &Vector3::new(x, y, 0.4), 0.5, &mut out);
             assert_eq!(out.len(), 1, "at ({x}, {y}): {out:?}");
             assert!((out[0].overlap - 0.1).abs() < 1e-15);
-            // Rounding: a centre 1e-15 m from a shared edge may be reported as an edge contact.
-            assert!((out[0].normal - Vector3::z()).norm() < 1e-12, "({x}, {y}): {out:?}");
+            // A centre projecting onto a shared edge or vertex is a face contact, exact normal.
+            assert_eq!(out[0].normal, Vector3::z(), "({x}, {y}): {out:?}");
+            assert_eq!(out[0].kind, WallFeature::Face);
             assert_eq!(out[0].feature, feature_key(2, 0));
             // Below the sheet: normal flips (two-sided).
             out.clear();
             mesh.append_contacts(2, &Vector3::new(x, y, -0.4), 0.5, &mut out);
             assert_eq!(out.len(), 1);
-            assert!((out[0].normal + Vector3::z()).norm() < 1e-12);
+            assert_eq!(out[0].normal, -Vector3::z());
         }
     }
 
