@@ -9,8 +9,10 @@
 //!
 //! Symbols: w_rel = w_i - w_j relative angular velocity (rad/s), n unit normal, mu_r rolling
 //! friction coefficient (dimensionless; a lever arm mu_r R*), R* effective radius (m), F_n >= 0
-//! normal force (N). The twisting component (w_rel . n) n is removed because this model resists
-//! rolling only (LIGGGHTS uses the full w_rel; the two agree when there is no twisting).
+//! normal force (N, elastic + damping, clamped). The twisting component (w_rel . n) n is removed
+//! before normalising, because this model resists rolling only. LIGGGHTS' `cdt` normalises by
+//! the full |w_rel|, then removes the normal part of the torque, and uses the elastic normal
+//! force k_n delta only; the two agree for rolling without twisting and without normal damping.
 //!
 //! Known bias: the torque does not vanish as w_r -> 0, so a particle at rest on a surface makes
 //! the torque flip sign every step (chatter of amplitude mu_r R* F_n dt / I); a packing at rest
