@@ -576,6 +576,49 @@ mod tests {
     }
 
     #[test]
+    fn cube_obstacle_seen_from_outside() {
+        // Reference: distance from a point to an axis-aligned box, |p - clamp(p, 0, 1)|: a sphere
+        // outside a convex box touches it once, on a face, an edge or a corner.
+        let vertices: Vec<Vector3<f64>> = (0..8)
+            .map(|i| Vector3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+            .collect();
+        let quads = [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4], [1, 3, 7, 5]];
+        let triangles: Vec<[u32; 3]> =
+            quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        let mesh = TriangleMesh::new(vertices, triangles, Vector3::zeros(), 0).unwrap();
+        let mut out = Vec::new();
+        let mut kinds = [0usize; 3];
+        let mut state = 12345u64;
+        let mut uniform = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let p = Vector3::new(uniform() * 1.6 - 0.3, uniform() * 1.6 - 0.3, uniform() * 1.6 - 0.3);
+            let q = p.map(|x| x.clamp(0.0, 1.0));
+            let distance = (p - q).norm();
+            if distance == 0.0 {
+                continue; // inside the solid
+            }
+            let radius = 0.3;
+            out.clear();
+            mesh.append_contacts(0, &p, radius, &mut out);
+            if distance >= radius {
+                assert!(out.is_empty(), "{p:?}: {out:?}");
+                continue;
+            }
+            assert_eq!(out.len(), 1, "{p:?}: {out:?}");
+            let c = &out[0];
+            assert!((c.overlap - (radius - distance)).abs() < 1e-14, "{p:?}: {c:?}");
+            assert!((c.normal - (p - q) / distance).norm() < 1e-12, "{p:?}: {c:?}");
+            assert!((c.point - q).norm() < 1e-14);
+            kinds[c.kind as usize] += 1;
+        }
+        // Faces, edges and corners all occurred.
+        assert!(kinds.iter().all(|&k| k > 200), "{kinds:?}");
+    }
+
+    #[test]
     fn bad_meshes_name_the_triangle() {
         let v = vec![Vector3::zeros(), Vector3::x(), Vector3::new(2.0, 0.0, 0.0)];
         let err = TriangleMesh::new(v.clone(), vec![[0, 1, 2]], Vector3::zeros(), 0).unwrap_err();
