@@ -1,8 +1,11 @@
 // Interface Courant number: the change of alpha, the liquid fraction of the
 // fluid volume eps V, that the flux |phi| can make in one step
+// Required as in interIsoFoam when there is an interface, unused otherwise
 scalar maxAlphaCo
 (
-    runTime.controlDict().get<scalar>("maxAlphaCo")
+    twoPhase
+  ? runTime.controlDict().get<scalar>("maxAlphaCo")
+  : runTime.controlDict().lookupOrDefault<scalar>("maxAlphaCo", GREAT)
 );
 
 scalar alphaCoNum = 0.0;

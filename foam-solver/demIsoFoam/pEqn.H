@@ -7,20 +7,34 @@
     surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
 
-    // ddtCorr compares the old interstitial face flux with the old U
-    const surfaceScalarField phiInterstitial0
+    // ddtCorr in superficial form, phi.oldTime() against the flux of
+    // (eps U).oldTime(), so that a steady flow through a jump of eps gets no
+    // correction; /eps_f makes it interstitial. epsU carries U's patch types.
+    volVectorField epsU
     (
         IOobject
         (
-            "phiInterstitial0",
+            "U",
             runTime.timeName(),
             mesh,
             IOobject::NO_READ,
             IOobject::NO_WRITE,
             false
         ),
-        phi.oldTime()/voidfractionf.oldTime()
+        U
     );
+    {
+        const volScalarField& eps0 = voidfraction.oldTime();
+        volVectorField& epsU0 = epsU.oldTime();
+
+        epsU0.primitiveFieldRef() *= eps0.primitiveField();
+
+        forAll(epsU0.boundaryField(), patchi)
+        {
+            epsU0.boundaryFieldRef()[patchi] ==
+                eps0.boundaryField()[patchi]*epsU0.boundaryField()[patchi];
+        }
+    }
 
     surfaceScalarField phiHbyA
     (
@@ -28,7 +42,8 @@
         fvc::flux(HbyA)
       + MRF.zeroFilter
         (
-            fvc::interpolate(epsRho*rAU)*fvc::ddtCorr(U, phiInterstitial0)
+            fvc::interpolate(epsRho*rAU)*fvc::ddtCorr(epsU, phi)
+           /voidfractionf
         )
     );
     MRF.makeRelative(phiHbyA);
