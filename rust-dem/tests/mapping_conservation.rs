@@ -202,3 +202,38 @@ fn mesh_coupling_pipeline_conserves_and_bounds() {
     let again = coupling.map_particles(&positions, &radii, &mapped.mapping.centre_cells).expect("maps");
     assert_eq!(again.void_fraction, mapped.void_fraction);
 }
+
+#[test]
+fn divided_weights_match_a_point_by_point_reference() {
+    use rust_dem::coupling::void_fraction::unit_satellite_offsets;
+    // Reference: each of the 29 points located by brute force (every cell, tetrahedron test), the
+    // shares of points outside the mesh given to the centre cell (the documented rule). The
+    // library's batched test of the satellites against a convex centre cell must agree.
+    for skewed in [false, true] {
+        let mesh = mesh([8, 8, 8], 0.016, skewed);
+        let locator = CellLocator::new(&mesh);
+        let (positions, radii) = particles(300, 0.016, 0.003, 31);
+        let result = VoidFractionModel::Divided.map(&mesh, &locator, &positions, &radii, &[]).expect("maps");
+        let offsets = unit_satellite_offsets();
+        let mut worst: f64 = 0.0;
+        for particle in 0..positions.len() {
+            let Some(centre) = locator.locate_brute_force(&mesh, &positions[particle]) else { continue };
+            let mut reference = vec![0.0; mesh.n_cells()];
+            reference[centre] += 1.0 / 29.0;
+            for offset in &offsets {
+                let cell = locator.locate_brute_force(&mesh, &(positions[particle] + radii[particle] * offset)).unwrap_or(centre);
+                reference[cell] += 1.0 / 29.0;
+            }
+            let (cells, weights) = result.weights.particle(particle);
+            let mut library = vec![0.0; mesh.n_cells()];
+            for (cell, weight) in cells.iter().zip(weights) {
+                library[*cell] += weight;
+            }
+            for cell in 0..mesh.n_cells() {
+                worst = worst.max((library[cell] - reference[cell]).abs());
+            }
+        }
+        println!("skewed {skewed}: largest weight difference to the point-by-point reference {worst:.1e}");
+        assert!(worst < 1e-14);
+    }
+}

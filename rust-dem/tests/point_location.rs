@@ -107,3 +107,32 @@ fn points_outside_give_none() {
     let inside = Vector3::new(0.6, 0.1, 0.9);
     assert_eq!(locator.locate(&mesh, &inside, None), Some(2 + 4 * (4 * 3)));
 }
+
+#[test]
+fn convex_fast_path_agrees_with_the_tetrahedron_test() {
+    // Reference: CellLocator::point_in_cell_tets, the tetrahedron-by-tetrahedron test of
+    // polyMeshTetDecomposition::findTet. The fast path must give the same answer for every cell
+    // and point (random points are never within 1e-12 of the cell size of a face).
+    let mesh = skewed_polyhedral_mesh();
+    let locator = CellLocator::new(&mesh);
+    let convex = locator.n_convex_cells();
+    println!("{} of {} cells use the convex fast path", convex, mesh.n_cells());
+    assert!(convex > 0 && convex < mesh.n_cells(), "both paths must be exercised");
+    let mut random = ChaCha8Rng::seed_from_u64(17);
+    let mut disagreements = 0;
+    let mut inside = 0;
+    for cell in 0..mesh.n_cells() {
+        let centre = mesh.cell_centres()[cell];
+        let size = mesh.cell_volumes()[cell].cbrt();
+        for _ in 0..200 {
+            let point = centre + size * Vector3::new(random.gen_range(-1.0..1.0), random.gen_range(-1.0..1.0), random.gen_range(-1.0..1.0));
+            let fast = locator.point_in_cell(&mesh, &point, cell);
+            if fast != locator.point_in_cell_tets(&mesh, &point, cell) {
+                disagreements += 1;
+            }
+            inside += fast as usize;
+        }
+    }
+    println!("{inside} of {} test points inside their cell", 200 * mesh.n_cells());
+    assert_eq!(disagreements, 0);
+}

@@ -16,6 +16,14 @@
 //! here; in a decomposed run OpenFOAM uses the other side's centre for them, which can change the
 //! base point of such a face - a known difference, not handled yet.
 //!
+//! Fast path: for a cell whose triangulated boundary (the same fan triangles) is convex - every
+//! cell point on or inside every triangle's plane, within 1e-12 of the cell size - the union of
+//! the tetrahedra is exactly the intersection of the triangles' inner half-spaces, so the test is
+//! one plane test per face triangle with the same normalised normals and SMALL tolerance. It can
+//! differ from the tetrahedron test only for points within about 1e-12 of the cell size of the
+//! boundary. Non-convex cells (snappyHexMesh cuts, warped faces) use the tetrahedron test itself.
+//! [`CellLocator::point_in_cell_tets`] is the unaccelerated test, for checks.
+//!
 //! Search: a uniform background grid of cell bounding boxes (about one cell per bin), each bin
 //! listing the cells whose box overlaps it in ascending order; a query tests those cells' boxes
 //! and then the tet test, so the answer is the lowest-index containing cell, the same as
@@ -100,10 +108,21 @@ fn tet_inside(a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>, d: &Vector3<
     true
 }
 
+/// One fan triangle of a face: a point of its plane and the unit normal out of the owner.
+#[derive(Debug, Clone, Copy)]
+struct FaceTriangle {
+    base: Vector3<f64>,
+    normal: Vector3<f64>,
+}
+
 /// Point location on a [`FoamMesh`] (see the module docs for the inside test and the search).
 #[derive(Debug, Clone)]
 pub struct CellLocator {
     tet_base_points: Vec<usize>,
+    face_triangle_offsets: Vec<usize>,
+    face_triangles: Vec<FaceTriangle>,
+    cell_is_convex: Vec<bool>,
+    face_unit_normals: Vec<Vector3<f64>>,
     cell_bounds: Vec<Bounds>,
     mesh_bounds: Bounds,
     grid_origin: Vector3<f64>,
@@ -192,8 +211,53 @@ impl CellLocator {
             grid_dims[1] as f64 / grid_extent.y,
             grid_dims[2] as f64 / grid_extent.z,
         );
+        // Fan triangles of every face with OpenFOAM's normalised plane normals (tetrahedron Sa).
+        let mut face_triangle_offsets = Vec::with_capacity(mesh.n_faces() + 1);
+        let mut face_triangles = Vec::new();
+        face_triangle_offsets.push(0);
+        for (face, &base) in tet_base_points.iter().enumerate() {
+            let loop_points = mesh.face(face);
+            let n = loop_points.len();
+            let base_point = points[loop_points[base]];
+            for tet_point in 1..n - 1 {
+                let this = (tet_point + base) % n;
+                let next = (this + 1) % n;
+                let area = 0.5 * (points[loop_points[this]] - base_point).cross(&(points[loop_points[next]] - base_point));
+                face_triangles.push(FaceTriangle { base: base_point, normal: area / (area.norm() + VSMALL) });
+            }
+            face_triangle_offsets.push(face_triangles.len());
+        }
+        let mut cell_is_convex = Vec::with_capacity(mesh.n_cells());
+        for (cell, bounds) in cell_bounds.iter().enumerate() {
+            let tolerance = 1e-12 * (bounds.max - bounds.min).norm();
+            let mut convex = true;
+            'faces: for &face in mesh.cell_faces(cell) {
+                let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
+                for triangle in &face_triangles[face_triangle_offsets[face]..face_triangle_offsets[face + 1]] {
+                    if sign * (centres[cell] - triangle.base).dot(&triangle.normal) >= -tolerance {
+                        convex = false;
+                        break 'faces;
+                    }
+                    for &other_face in mesh.cell_faces(cell) {
+                        for &point in mesh.face(other_face) {
+                            if sign * (points[point] - triangle.base).dot(&triangle.normal) > tolerance {
+                                convex = false;
+                                break 'faces;
+                            }
+                        }
+                    }
+                }
+            }
+            cell_is_convex.push(convex);
+        }
+
+        let face_unit_normals = mesh.face_areas().iter().map(|area| area / (area.norm() + VSMALL)).collect();
         let mut locator = Self {
             tet_base_points,
+            face_triangle_offsets,
+            face_triangles,
+            cell_is_convex,
+            face_unit_normals,
             cell_bounds,
             mesh_bounds,
             grid_origin: mesh_bounds.min,
@@ -251,8 +315,64 @@ impl CellLocator {
         &self.tet_base_points
     }
 
-    /// OpenFOAM's `pointInCell(point, cell, CELL_TETS)`.
+    /// Number of cells that use the convex fast path (see the module docs).
+    pub fn n_convex_cells(&self) -> usize {
+        self.cell_is_convex.iter().filter(|convex| **convex).count()
+    }
+
+    /// Calls `action(face, point on plane, outward unit normal)` for every boundary triangle plane
+    /// of a convex cell and returns true; returns false (and calls nothing) for a non-convex cell.
+    /// A point is in a convex cell when (x - point on plane) . normal <= 1e-15 m for all planes.
+    pub fn for_each_convex_plane(&self, mesh: &FoamMesh, cell: usize, mut action: impl FnMut(usize, &Vector3<f64>, Vector3<f64>)) -> bool {
+        if !self.cell_is_convex[cell] {
+            return false;
+        }
+        for &face in mesh.cell_faces(cell) {
+            let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
+            for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
+                action(face, &triangle.base, sign * triangle.normal);
+            }
+        }
+        true
+    }
+
+    /// For a convex cell, the largest signed distance (m) of `point` from the cell's boundary
+    /// triangle planes (negative inside): a ball of radius r around the point lies in the cell
+    /// when this is <= -r. `None` for a non-convex cell.
+    pub fn convex_clearance(&self, mesh: &FoamMesh, point: &Vector3<f64>, cell: usize) -> Option<f64> {
+        if !self.cell_is_convex[cell] {
+            return None;
+        }
+        let mut largest = f64::MIN;
+        for &face in mesh.cell_faces(cell) {
+            let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
+            for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
+                largest = largest.max(sign * (point - triangle.base).dot(&triangle.normal));
+            }
+        }
+        Some(largest)
+    }
+
+    /// OpenFOAM's `pointInCell(point, cell, CELL_TETS)`, through the convex fast path where it
+    /// applies.
     pub fn point_in_cell(&self, mesh: &FoamMesh, point: &Vector3<f64>, cell: usize) -> bool {
+        if !self.cell_is_convex[cell] {
+            return self.point_in_cell_tets(mesh, point, cell);
+        }
+        for &face in mesh.cell_faces(cell) {
+            let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
+            for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
+                if sign * (point - triangle.base).dot(&triangle.normal) > SMALL {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// OpenFOAM's `pointInCell(point, cell, CELL_TETS)` written out: the tetrahedra of the cell
+    /// one by one, as polyMeshTetDecomposition::findTet.
+    pub fn point_in_cell_tets(&self, mesh: &FoamMesh, point: &Vector3<f64>, cell: usize) -> bool {
         let points = mesh.points();
         let centre = mesh.cell_centres()[cell];
         for &face in mesh.cell_faces(cell) {
@@ -299,9 +419,8 @@ impl CellLocator {
                 let mut best_face = None;
                 let mut best_distance = f64::MIN;
                 for &face in mesh.cell_faces(current) {
-                    let area = mesh.face_areas()[face];
-                    let outward = if mesh.owner()[face] == current { area } else { -area };
-                    let distance = (point - mesh.face_centres()[face]).dot(&outward) / (outward.norm() + VSMALL);
+                    let sign = if mesh.owner()[face] == current { 1.0 } else { -1.0 };
+                    let distance = sign * (point - mesh.face_centres()[face]).dot(&self.face_unit_normals[face]);
                     if distance > best_distance {
                         best_distance = distance;
                         best_face = Some(face);
@@ -356,9 +475,9 @@ impl CellLocator {
         }
     }
 
-    /// The lowest-index cell containing `point` by testing every cell: O(cells), for tests and
-    /// checks only.
+    /// The lowest-index cell containing `point` by testing every cell with the unaccelerated
+    /// tetrahedron test ([`CellLocator::point_in_cell_tets`]): O(cells), for tests and checks only.
     pub fn locate_brute_force(&self, mesh: &FoamMesh, point: &Vector3<f64>) -> Option<usize> {
-        (0..mesh.n_cells()).find(|&cell| self.point_in_cell(mesh, point, cell))
+        (0..mesh.n_cells()).find(|&cell| self.point_in_cell_tets(mesh, point, cell))
     }
 }

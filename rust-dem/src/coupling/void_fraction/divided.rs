@@ -29,9 +29,62 @@ use super::particle_cell_weights::ParticleCellWeights;
 /// Number of points per particle, centre included.
 pub const POINTS_PER_PARTICLE: usize = 29;
 
+/// Shell radii of the satellites for a unit particle radius (see the module docs).
+fn shell_radii() -> [f64; 2] {
+    [(8.0_f64 / 29.0).cbrt(), (22.0_f64 / 29.0).cbrt()]
+}
+
+/// Inside test of all 28 satellites against a convex centre cell at once. Returns, per satellite,
+/// `None` when it is inside, else the face it is furthest beyond (where a search continues).
+/// Uses the layout's symmetry: per plane, the projections of the 14 unit directions are
+/// +-n_x, +-n_y, +-n_z and (+-n_x +-n_y +-n_z)/sqrt(3), so each plane costs one dot product and
+/// 28 multiply-adds. Same tolerance as the point test (1e-15 m); the result can differ from
+/// testing each point only for points within round-off (1e-16 relative) of a plane.
+fn satellites_in_convex_cell(
+    locator: &CellLocator,
+    mesh: &FoamMesh,
+    cell: usize,
+    position: &Vector3<f64>,
+    shells: [f64; 2],
+) -> Option<[Option<usize>; POINTS_PER_PARTICLE - 1]> {
+    const SMALL: f64 = 1e-15;
+    let diagonal = 1.0 / 3.0_f64.sqrt();
+    let mut exit_face = [None; POINTS_PER_PARTICLE - 1];
+    let mut violation = [SMALL; POINTS_PER_PARTICLE - 1];
+    let convex = locator.for_each_convex_plane(mesh, cell, |face, base, normal| {
+        let distance = (position - base).dot(&normal);
+        let mut projections = [0.0; 14];
+        let mut index = 0;
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                for sz in [-1.0, 1.0] {
+                    projections[index] = diagonal * (sx * normal.x + sy * normal.y + sz * normal.z);
+                    index += 1;
+                }
+            }
+        }
+        for axis in 0..3 {
+            projections[index] = -normal[axis];
+            projections[index + 1] = normal[axis];
+            index += 2;
+        }
+        for (shell, shell_radius) in shells.iter().enumerate() {
+            for (direction, projection) in projections.iter().enumerate() {
+                let satellite = 14 * shell + direction;
+                let beyond = distance + shell_radius * projection;
+                if beyond > violation[satellite] {
+                    violation[satellite] = beyond;
+                    exit_face[satellite] = Some(face);
+                }
+            }
+        }
+    });
+    convex.then_some(exit_face)
+}
+
 /// The 28 satellite offsets for a unit radius, inner shell first.
 pub fn unit_satellite_offsets() -> [Vector3<f64>; POINTS_PER_PARTICLE - 1] {
-    let shells = [(8.0_f64 / 29.0).cbrt(), (22.0_f64 / 29.0).cbrt()];
+    let shells = shell_radii();
     let diagonal = 1.0 / 3.0_f64.sqrt();
     let mut offsets = [Vector3::zeros(); POINTS_PER_PARTICLE - 1];
     let mut index = 0;
@@ -60,29 +113,54 @@ fn particle_pairs(
     mesh: &FoamMesh,
     locator: &CellLocator,
     offsets: &[Vector3<f64>],
+    shells: [f64; 2],
     position: &Vector3<f64>,
     radius: f64,
     hint: Option<usize>,
 ) -> (Option<usize>, Vec<(usize, f64)>) {
     let share = 1.0 / POINTS_PER_PARTICLE as f64;
     let centre_cell = locator.locate(mesh, position, hint);
-    let mut found: Vec<usize> = Vec::with_capacity(POINTS_PER_PARTICLE);
-    let walk_start = centre_cell.or(hint);
-    for offset in offsets {
-        if let Some(cell) = locator.locate(mesh, &(position + radius * offset), walk_start) {
-            found.push(cell);
+    let exits = centre_cell.and_then(|cell| satellites_in_convex_cell(locator, mesh, cell, position, [radius * shells[0], radius * shells[1]]));
+    // Points per cell, few distinct cells: a short list beats sorting 29 entries.
+    let mut counts: Vec<(usize, u32)> = Vec::with_capacity(8);
+    let mut add = |cell: usize| match counts.iter_mut().find(|(known, _)| *known == cell) {
+        Some((_, count)) => *count += 1,
+        None => counts.push((cell, 1)),
+    };
+    let mut n_found = 0u32;
+    for (index, offset) in offsets.iter().enumerate() {
+        let start = match (&exits, centre_cell) {
+            (Some(exits), Some(centre)) => match exits[index] {
+                None => {
+                    add(centre);
+                    n_found += 1;
+                    continue;
+                }
+                // Continue the search in the cell across the face the point is furthest beyond.
+                Some(face) if face < mesh.n_internal_faces() => {
+                    let owner = mesh.owner()[face];
+                    Some(if owner == centre { mesh.neighbour()[face] } else { owner })
+                }
+                Some(_) => Some(centre),
+            },
+            _ => centre_cell.or(hint),
+        };
+        if let Some(cell) = locator.locate(mesh, &(position + radius * offset), start) {
+            add(cell);
+            n_found += 1;
         }
     }
-    let mut pairs = Vec::with_capacity(POINTS_PER_PARTICLE);
+    let mut pairs = Vec::with_capacity(counts.len() + 1);
     match centre_cell {
         Some(centre) => {
-            let missing = offsets.len() - found.len();
+            // Shares of satellites outside the mesh go to the centre cell.
+            let missing = offsets.len() as u32 - n_found;
             pairs.push((centre, share * (1 + missing) as f64));
-            pairs.extend(found.iter().map(|&cell| (cell, share)));
+            pairs.extend(counts.iter().map(|&(cell, count)| (cell, share * count as f64)));
         }
-        None if !found.is_empty() => {
-            let each = 1.0 / found.len() as f64;
-            pairs.extend(found.iter().map(|&cell| (cell, each)));
+        None if n_found > 0 => {
+            let each = 1.0 / n_found as f64;
+            pairs.extend(counts.iter().map(|&(cell, count)| (cell, each * count as f64)));
         }
         None => {}
     }
@@ -101,7 +179,8 @@ pub fn map_divided(
     check_particles(positions, radii, hints)?;
     let offsets = unit_satellite_offsets();
     let hint_of = |index: usize| hints.get(index).copied().flatten();
-    let compute = |index: usize| particle_pairs(mesh, locator, &offsets, &positions[index], radii[index], hint_of(index));
+    let shells = shell_radii();
+    let compute = |index: usize| particle_pairs(mesh, locator, &offsets, shells, &positions[index], radii[index], hint_of(index));
     #[cfg(feature = "parallel")]
     let per_particle: Vec<(Option<usize>, Vec<(usize, f64)>)> =
         (0..positions.len()).into_par_iter().with_min_len(256).map(compute).collect();

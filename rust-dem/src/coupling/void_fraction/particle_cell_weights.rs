@@ -19,7 +19,7 @@ impl ParticleCellWeights {
     /// Appends the next particle's (cell, weight) pairs. Pairs with the same cell are merged and
     /// the list is stored sorted by cell, so the result does not depend on the input order.
     pub fn push_particle(&mut self, pairs: &mut [(usize, f64)]) {
-        pairs.sort_by_key(|&(cell, _)| cell);
+        pairs.sort_unstable_by_key(|&(cell, _)| cell);
         let mut last_cell = usize::MAX;
         for &(cell, weight) in pairs.iter() {
             if cell == last_cell {
