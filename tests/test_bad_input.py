@@ -1,0 +1,151 @@
+"""Bad input stops demIsoFoam with a FatalError that names the file, the
+entry and what is valid (issue 2); good input prints every setting in
+effect, defaults included.
+
+Reference: the valid ranges and choices stated in the solver
+(createVoidfraction.H, createInterface.H, demProperties/demProperties.H).
+Case: cases/porousBox, meshed once; each test changes one thing.
+"""
+
+import os
+import re
+import shutil
+
+import pytest
+
+from conftest import CASES
+from foam_case import copy_case
+
+DEM_PROPERTIES_HEADER = """FoamFile
+{
+    version     2.0;
+    format      ascii;
+    class       dictionary;
+    object      demProperties;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def meshed_case(foam, tmp_path_factory):
+    case = copy_case(os.path.join(CASES, "porousBox"),
+                     str(tmp_path_factory.mktemp("bad_input") / "porousBox"))
+    foam.restore0(case)
+    foam.run(case, "blockMesh")
+    foam.run(case, "setFields")
+    return case
+
+
+@pytest.fixture
+def case(meshed_case, tmp_path):
+    destination = str(tmp_path / "case")
+    shutil.copytree(meshed_case, destination)
+    return destination
+
+
+def edit(path, old, new):
+    with open(path) as handle:
+        text = handle.read()
+    assert old in text, f"{old!r} not in {path}"
+    with open(path, "w") as handle:
+        handle.write(text.replace(old, new, 1))
+
+
+def write_dem_properties(case, body):
+    with open(os.path.join(case, "constant", "demProperties"), "w") as handle:
+        handle.write(DEM_PROPERTIES_HEADER + body)
+
+
+def fatal_message(log):
+    assert "FOAM FATAL" in log, log[-2000:]
+    return log[log.index("FOAM FATAL"):]
+
+
+@pytest.mark.parametrize("bad_value", ["0", "-0.2", "1.5"])
+def test_voidfraction_out_of_range(foam, case, bad_value):
+    path = os.path.join(case, "0", "voidfraction")
+    with open(path) as handle:
+        text = handle.read()
+    # setFields wrote a nonuniform list with 0.45 in the block: spoil one value
+    assert re.search(r"^0\.45$", text, re.MULTILINE)
+    text = re.sub(r"^0\.45$", bad_value, text, count=1, flags=re.MULTILINE)
+    with open(path, "w") as handle:
+        handle.write(text)
+
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "0/voidfraction" in message
+    assert "entry internalField: cell" in message
+    assert f"has voidfraction {float(bad_value):g}" in message
+    assert "valid range (0, 1]" in message
+
+
+def test_unknown_interface_method(foam, case):
+    edit(os.path.join(case, "system", "fvSolution"),
+         "interfaceMethod isoAdvector;", "interfaceMethod isoAdvection;")
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "system/fvSolution" in message
+    assert "entry 'interfaceMethod'" in message
+    assert "'isoAdvection'" in message
+    assert "Valid choices: isoAdvector, MULES" in message
+
+
+def test_missing_coupling_entry(foam, case):
+    write_dem_properties(case, "voidFractionModel centre;\n")
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "constant/demProperties: missing entry 'coupling'" in message
+    assert "Valid choices: off, oneWay, twoWay" in message
+
+
+def test_misspelt_entry(foam, case):
+    write_dem_properties(case, "coupling off;\nvoidFractionModle divided;\n")
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "constant/demProperties: unknown entry 'voidFractionModle'" in message
+    assert ("Valid entries: coupling, voidFractionModel, voidFractionMin, "
+            "smoothing, demTimeStepFraction, particles") in message
+
+
+@pytest.mark.parametrize(
+    "body, entry, valid",
+    [
+        ("coupling twoway;\n", "'coupling' is 'twoway'", "Valid choices: off, oneWay, twoWay"),
+        ("coupling off;\nvoidFractionModel satellite;\n", "'voidFractionModel' is 'satellite'",
+         "Valid choices: centre, divided"),
+        ("coupling off;\nsmoothing { type gaussian; }\n", "'type' is 'gaussian'",
+         "Valid choices: none, diffusion"),
+        ("coupling off;\nsmoothing { type diffusion; lenght 0.01; }\n", "unknown entry 'lenght'",
+         "Valid entries: type, length"),
+        ("coupling off;\nsmoothing { type diffusion; }\n", "missing entry 'length'",
+         "Valid: the smoothing length lambda in m, > 0"),
+        ("coupling off;\nvoidFractionMin 1.2;\n", "'voidFractionMin' is 1.2",
+         "Valid: 0 < voidFractionMin < 1"),
+        ("coupling off;\ndemTimeStepFraction 0.8;\n", "'demTimeStepFraction' is 0.8",
+         "Valid: 0 < demTimeStepFraction <= 0.5"),
+    ],
+    ids=["coupling", "voidFractionModel", "smoothing-type", "smoothing-keyword",
+         "smoothing-length", "voidFractionMin", "demTimeStepFraction"],
+)
+def test_unknown_choice_or_range(foam, case, body, entry, valid):
+    write_dem_properties(case, body)
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "constant/demProperties" in message
+    assert entry in message
+    assert valid in message
+
+
+def test_settings_in_effect_are_printed(foam, case):
+    """Only `coupling` given: every other setting shows its default."""
+    write_dem_properties(case, "coupling off;\n")
+    control = os.path.join(case, "system", "controlDict")
+    edit(control, "endTime         0.5;", "endTime         0.002;")
+    log = foam.run(case, "demIsoFoam")
+    for line in [
+        "DEM coupling settings (constant/demProperties):",
+        "coupling             off",
+        "voidFractionModel    centre",
+        "voidFractionMin      0.3",
+        "smoothing            { type none; length 0; }",
+        "demTimeStepFraction  0.2",
+        "Interface capturing: isoAdvector",
+        "voidfraction: read from file, min 0.45, max 1",
+    ]:
+        assert line in log, line
