@@ -33,7 +33,7 @@ impl Plane {
         material: u16,
     ) -> Result<Self, DemError> {
         let length = normal.norm();
-        if !(length.is_finite() && length > 0.0) || !point.iter().all(|x| x.is_finite()) {
+        if !(length.is_finite() && length > 0.0 && point.iter().all(|x| x.is_finite())) {
             return Err(DemError::InvalidEntry {
                 entry: "plane.normal".into(),
                 value: format!("({}, {}, {}) through ({}, {}, {})", normal.x, normal.y, normal.z, point.x, point.y, point.z),

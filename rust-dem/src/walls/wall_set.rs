@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::plane::Plane;
 use super::triangle_mesh::TriangleMesh;
 use super::wall_contact::WallContact;
+use crate::error::DemError;
 
 /// The walls of a simulation. Wall index i < planes.len() is plane i; the following indices are
 /// the meshes in order. History keys ([`WallContact::feature`]) use these indices.
@@ -56,6 +57,27 @@ impl Walls {
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 
+    /// Checks that every wall's material index is below `material_count` (the length of the
+    /// material table); the error names the wall.
+    pub fn validate_materials(&self, material_count: usize) -> Result<(), DemError> {
+        let materials = self
+            .planes
+            .iter()
+            .map(|p| p.material)
+            .chain(self.meshes.iter().map(|m| m.material));
+        for (index, material) in materials.enumerate() {
+            if material as usize >= material_count {
+                let kind = if index < self.planes.len() { "plane" } else { "triangle mesh" };
+                return Err(DemError::InvalidEntry {
+                    entry: format!("walls[{index}] ({kind}).material"),
+                    value: format!("{material}"),
+                    valid: format!("must be a material index below {material_count}"),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Number of walls (planes + meshes).
     pub fn len(&self) -> usize {
         self.planes.len() + self.meshes.len()
@@ -84,5 +106,8 @@ mod tests {
         let (index, distance) = walls.plane_behind(&Vector3::new(-0.5, 0.0, -0.1)).unwrap();
         assert_eq!(index, 1);
         assert_eq!(distance, -0.5);
+        assert!(walls.validate_materials(2).is_ok());
+        let err = walls.validate_materials(1).unwrap_err().to_string();
+        assert!(err.contains("walls[0] (plane).material"), "{err}");
     }
 }
