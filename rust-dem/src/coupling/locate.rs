@@ -21,7 +21,9 @@
 //! the tetrahedra is exactly the intersection of the triangles' inner half-spaces, so the test is
 //! one plane test per face triangle with the same normalised normals and SMALL tolerance. It can
 //! differ from the tetrahedron test only for points within about 1e-12 of the cell size of the
-//! boundary. Non-convex cells (snappyHexMesh cuts, warped faces) use the tetrahedron test itself.
+//! boundary. Degenerate fan triangles (area below 1e-12 of their face's, e.g. at the hanging
+//! nodes of snappyHexMesh's refined faces) bound nothing - their tetrahedra are empty - and are
+//! skipped. Non-convex cells (warped faces, snapped cells) use the tetrahedron test itself.
 //! [`CellLocator::point_in_cell_tets`] is the unaccelerated test, for checks.
 //!
 //! Search: a uniform background grid of cell bounding boxes (about one cell per bin), each bin
@@ -223,7 +225,15 @@ impl CellLocator {
                 let this = (tet_point + base) % n;
                 let next = (this + 1) % n;
                 let area = 0.5 * (points[loop_points[this]] - base_point).cross(&(points[loop_points[next]] - base_point));
-                face_triangles.push(FaceTriangle { base: base_point, normal: area / (area.norm() + VSMALL) });
+                // A degenerate triangle (collinear points, e.g. a hanging node of a refined face)
+                // has an empty tetrahedron, so its plane bounds nothing: a zero normal makes every
+                // plane test pass.
+                let normal = if area.norm() <= 1e-12 * mesh.face_areas()[face].norm() {
+                    Vector3::zeros()
+                } else {
+                    area / (area.norm() + VSMALL)
+                };
+                face_triangles.push(FaceTriangle { base: base_point, normal });
             }
             face_triangle_offsets.push(face_triangles.len());
         }
@@ -234,6 +244,9 @@ impl CellLocator {
             'faces: for &face in mesh.cell_faces(cell) {
                 let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
                 for triangle in &face_triangles[face_triangle_offsets[face]..face_triangle_offsets[face + 1]] {
+                    if triangle.normal == Vector3::zeros() {
+                        continue;
+                    }
                     if sign * (centres[cell] - triangle.base).dot(&triangle.normal) >= -tolerance {
                         convex = false;
                         break 'faces;
