@@ -15,3 +15,4 @@ pub mod init;
 pub mod output;
 pub mod coupling;
 pub mod simulation;
+pub mod restart;

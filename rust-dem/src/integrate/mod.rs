@@ -4,4 +4,4 @@
 pub mod time_step;
 mod verlet;
 
-pub use verlet::{drift, half_kick, DriftReport};
+pub use verlet::{half_kick, kick_drift, use_threads, DriftReport};

@@ -27,61 +27,90 @@ pub struct DriftReport {
     pub all_finite: bool,
 }
 
+/// True when loops should be split over the current rayon pool (more than one thread). With one
+/// thread the same chunks run on the calling thread, which gives the same results and avoids
+/// handing work to a pool thread.
+#[inline]
+pub fn use_threads() -> bool {
+    #[cfg(feature = "parallel")]
+    {
+        rayon::current_num_threads() > 1
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        false
+    }
+}
+
 /// Adds `half_dt * (F/m + g)` to the velocities and `half_dt * T/I` to the angular velocities.
 /// Returns false if some new velocity or angular velocity is not finite.
 pub fn half_kick(store: &mut ParticleStore, half_dt: f64, gravity: Vector3<f64>) -> bool {
     let ParticleStore { velocity, angular_velocity, mass, inertia, force, torque, .. } = store;
+    let (mass, inertia, force, torque) = (&mass[..], &inertia[..], &force[..], &torque[..]);
     let dv = gravity * half_dt;
-    let kick = |(v, w, m, i, f, t): (&mut Vector3<f64>, &mut Vector3<f64>, &f64, &f64, &Vector3<f64>, &Vector3<f64>)| -> bool {
-        *v += f * (half_dt / m) + dv;
-        *w += t * (half_dt / i);
-        // A sum is finite only if every term is.
-        (v.x + v.y + v.z + w.x + w.y + w.z).is_finite()
+    let kick = |chunk: usize, v: &mut [Vector3<f64>], w: &mut [Vector3<f64>]| -> bool {
+        let base = chunk * CHUNK;
+        let mut sum = 0.0;
+        for k in 0..v.len() {
+            let i = base + k;
+            let vi = v[k] + force[i] * (half_dt / mass[i]) + dv;
+            let wi = w[k] + torque[i] * (half_dt / inertia[i]);
+            v[k] = vi;
+            w[k] = wi;
+            sum += vi.x + vi.y + vi.z + wi.x + wi.y + wi.z;
+        }
+        // A sum is finite only if every term is (an overflow to infinity also counts).
+        sum.is_finite()
     };
     #[cfg(feature = "parallel")]
-    {
-        velocity
+    if use_threads() {
+        return velocity
             .par_chunks_mut(CHUNK)
             .zip(angular_velocity.par_chunks_mut(CHUNK))
-            .zip(mass.par_chunks(CHUNK).zip(inertia.par_chunks(CHUNK)))
-            .zip(force.par_chunks(CHUNK).zip(torque.par_chunks(CHUNK)))
-            .map(|(((v, w), (m, i)), (f, t))| {
-                let mut finite = true;
-                for item in v.iter_mut().zip(w.iter_mut()).zip(m.iter().zip(i)).zip(f.iter().zip(t)) {
-                    let (((v, w), (m, i)), (f, t)) = item;
-                    finite &= kick((v, w, m, i, f, t));
-                }
-                finite
-            })
-            .reduce(|| true, |a, b| a && b)
+            .enumerate()
+            .map(|(chunk, (v, w))| kick(chunk, v, w))
+            .reduce(|| true, |a, b| a && b);
     }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let mut finite = true;
-        for item in velocity.iter_mut().zip(angular_velocity.iter_mut()).zip(mass.iter().zip(inertia.iter())).zip(force.iter().zip(torque.iter())) {
-            let (((v, w), (m, i)), (f, t)) = item;
-            finite &= kick((v, w, m, i, f, t));
-        }
-        finite
-    }
+    velocity
+        .chunks_mut(CHUNK)
+        .zip(angular_velocity.chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(chunk, (v, w))| kick(chunk, v, w))
+        .fold(true, |a, b| a && b)
 }
 
-/// Moves the particles by `dt * v` and measures the displacement from `reference` (the positions
-/// of the last neighbour build, same length) and whether the state is finite.
-pub fn drift(store: &mut ParticleStore, dt: f64, reference: &[[f32; 3]]) -> DriftReport {
-    let ParticleStore { position, velocity, .. } = store;
-    let chunk_drift = |(x, v, r): (&mut [Vector3<f64>], &[Vector3<f64>], &[[f32; 3]])| -> DriftReport {
+/// The first half of a step: `half_kick` followed by the drift x += dt v, in one pass. Measures
+/// the displacement from `reference` (the positions of the last neighbour build) and whether the
+/// state is finite.
+pub fn kick_drift(
+    store: &mut ParticleStore,
+    half_dt: f64,
+    dt: f64,
+    gravity: Vector3<f64>,
+    reference: &[[f32; 3]],
+) -> DriftReport {
+    let ParticleStore { position, velocity, angular_velocity, mass, inertia, force, torque, .. } = store;
+    let (mass, inertia, force, torque) = (&mass[..], &inertia[..], &force[..], &torque[..]);
+    let dv = gravity * half_dt;
+    let chunk_step = |chunk: usize, x: &mut [Vector3<f64>], v: &mut [Vector3<f64>], w: &mut [Vector3<f64>]| -> DriftReport {
+        let base = chunk * CHUNK;
         let mut max_d2 = 0.0f64;
-        let mut finite = true;
-        for ((x, v), r) in x.iter_mut().zip(v).zip(r) {
-            *x += v * dt;
-            let d = Vector3::new(x.x - r[0] as f64, x.y - r[1] as f64, x.z - r[2] as f64);
+        let mut sum = 0.0;
+        for k in 0..x.len() {
+            let i = base + k;
+            let vi = v[k] + force[i] * (half_dt / mass[i]) + dv;
+            let wi = w[k] + torque[i] * (half_dt / inertia[i]);
+            v[k] = vi;
+            w[k] = wi;
+            let xi = x[k] + vi * dt;
+            x[k] = xi;
+            let r = reference[i];
+            let d = Vector3::new(xi.x - r[0] as f64, xi.y - r[1] as f64, xi.z - r[2] as f64);
             let d2 = d.norm_squared();
-            // `!(d2 <= max)` also catches NaN.
-            finite &= d2.is_finite() && v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
+            sum += d2 + wi.x + wi.y + wi.z;
             max_d2 = max_d2.max(d2);
         }
-        DriftReport { max_displacement_squared: max_d2, all_finite: finite }
+        DriftReport { max_displacement_squared: max_d2, all_finite: sum.is_finite() }
     };
     let combine = |a: DriftReport, b: DriftReport| DriftReport {
         max_displacement_squared: a.max_displacement_squared.max(b.max_displacement_squared),
@@ -89,23 +118,22 @@ pub fn drift(store: &mut ParticleStore, dt: f64, reference: &[[f32; 3]]) -> Drif
     };
     let start = DriftReport { max_displacement_squared: 0.0, all_finite: true };
     #[cfg(feature = "parallel")]
-    {
-        position
+    if use_threads() {
+        return position
             .par_chunks_mut(CHUNK)
-            .zip(velocity.par_chunks(CHUNK))
-            .zip(reference.par_chunks(CHUNK))
-            .map(|((x, v), r)| chunk_drift((x, v, r)))
-            .reduce(|| start, combine)
+            .zip(velocity.par_chunks_mut(CHUNK))
+            .zip(angular_velocity.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(chunk, ((x, v), w))| chunk_step(chunk, x, v, w))
+            .reduce(|| start, combine);
     }
-    #[cfg(not(feature = "parallel"))]
-    {
-        position
-            .chunks_mut(CHUNK)
-            .zip(velocity.chunks(CHUNK))
-            .zip(reference.chunks(CHUNK))
-            .map(|((x, v), r)| chunk_drift((x, v, r)))
-            .fold(start, combine)
-    }
+    position
+        .chunks_mut(CHUNK)
+        .zip(velocity.chunks_mut(CHUNK))
+        .zip(angular_velocity.chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(chunk, ((x, v), w))| chunk_step(chunk, x, v, w))
+        .fold(start, combine)
 }
 
 #[cfg(test)]
@@ -122,8 +150,7 @@ mod tests {
         let dt = 1e-4;
         let reference = vec![[0.0f32; 3]];
         for _ in 0..1000 {
-            half_kick(&mut store, 0.5 * dt, g);
-            drift(&mut store, dt, &reference);
+            kick_drift(&mut store, 0.5 * dt, dt, g, &reference);
             half_kick(&mut store, 0.5 * dt, g);
         }
         let t = 0.1;

@@ -173,10 +173,13 @@ impl NeighbourList {
 
         // Build the half list with the 13-cell forward stencil.
         self.offsets.clear();
-        self.offsets.reserve(n + 1);
+        self.offsets.reserve_exact(n + 1);
         self.partner.clear();
-        self.tangential.clear();
-        self.rolling.clear();
+        // The history arrays are 6x the partner array per pair: size them from the last build
+        // (10 % headroom) rather than letting them double.
+        let expected = self.tangential.len() + self.tangential.len() / 10 + 16;
+        self.tangential = Vec::with_capacity(expected);
+        self.rolling = if self.keep_rolling { Vec::with_capacity(expected) } else { Vec::new() };
         let forward: Vec<[isize; 3]> = {
             let mut list = Vec::with_capacity(13);
             for ds in -1isize..=1 {
@@ -242,6 +245,16 @@ impl NeighbourList {
             }
         }
         self.offsets.push(self.partner.len() as u32);
+        let slack = |len: usize| len + len / 4 + 64;
+        if self.partner.capacity() > slack(self.partner.len()) {
+            self.partner.shrink_to_fit();
+        }
+        if self.tangential.capacity() > slack(self.tangential.len()) {
+            self.tangential.shrink_to_fit();
+        }
+        if self.rolling.capacity() > slack(self.rolling.len()) {
+            self.rolling.shrink_to_fit();
+        }
 
         // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
         self.chunk_start.clear();
@@ -262,6 +275,13 @@ impl NeighbourList {
         let largest = store.position.iter().map(|p| p.amax()).fold(0.0, f64::max);
         self.trigger_distance = 0.5 * self.skin - 4.0 * f32::EPSILON as f64 * largest;
         self.builds += 1;
+    }
+
+    /// Frees the per-particle scratch arrays of the rebuild (the permutation included), keeping
+    /// only the per-cell counts; the next rebuild allocates them again.
+    pub fn release_scratch(&mut self) {
+        let cell_start = std::mem::take(&mut self.scratch.cell_start);
+        self.scratch = Scratch { cell_start, ..Default::default() };
     }
 
     /// Bytes held (from capacities), scratch included.

@@ -42,6 +42,8 @@ pub struct ParticleStore {
     pub external_force: Vec<Vector3<f64>>,
     /// Torque set from outside, N m. Empty when unused, else one entry per particle.
     pub external_torque: Vec<Vector3<f64>>,
+    /// Whether the external arrays are in use (then they have one entry per particle).
+    pub external_enabled: bool,
 }
 
 impl ParticleStore {
@@ -77,10 +79,8 @@ impl ParticleStore {
         self.torque.push(Vector3::zeros());
         self.id.push(id);
         self.material.push(material);
-        if !self.external_force.is_empty() {
+        if self.external_enabled {
             self.external_force.push(Vector3::zeros());
-        }
-        if !self.external_torque.is_empty() {
             self.external_torque.push(Vector3::zeros());
         }
     }
@@ -89,6 +89,7 @@ impl ParticleStore {
     /// coupling can fill them. Idempotent.
     pub fn enable_external_forces(&mut self) {
         let n = self.len();
+        self.external_enabled = true;
         self.external_force.resize(n, Vector3::zeros());
         self.external_torque.resize(n, Vector3::zeros());
     }

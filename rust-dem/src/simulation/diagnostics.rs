@@ -159,6 +159,11 @@ impl Simulation {
         self.last_overlap
     }
 
+    /// Wall-clock time per stage since construction (not saved in restarts), s.
+    pub fn stage_times(&self) -> super::engine::StageTimes {
+        self.stage_times
+    }
+
     /// Number of neighbour-list builds so far.
     pub fn neighbour_builds(&self) -> u64 {
         self.neighbours.builds

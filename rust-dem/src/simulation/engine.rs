@@ -20,7 +20,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{drift, half_kick};
+use crate::integrate::{half_kick, kick_drift, use_threads};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -43,6 +43,23 @@ pub struct Simulation {
     pub(crate) step: u64,
     pub(crate) time: f64,
     pub(crate) last_overlap: OverlapRecord,
+    /// One bit per particle: within the skin of a wall at the last neighbour build.
+    pub(crate) near_wall: Vec<u64>,
+    /// Largest distance any wall has moved since the last neighbour build, m.
+    pub(crate) wall_travel: f64,
+    #[serde(skip)]
+    pub(crate) stage_times: StageTimes,
+}
+
+/// Wall-clock time spent in each stage of the step loop since the simulation was built, s.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Half kicks, drift and wall motion.
+    pub integration: f64,
+    /// Neighbour-list rebuilds (reorder included).
+    pub neighbour_search: f64,
+    /// Particle-particle and particle-wall forces.
+    pub forces: f64,
 }
 
 /// One task of a force phase: a chunk and the mutable data it may write.
@@ -55,6 +72,10 @@ struct ChunkTask<'a> {
     rolling: &'a mut [Vector3<f64>],
     wall_old: &'a [WallHistoryEntry],
     wall_new: &'a mut Vec<WallHistoryEntry>,
+    /// Phase 0 tasks first set their force/torque range to the external values (or zero); the
+    /// phase-0 ranges cover every particle exactly once.
+    external_force: &'a [Vector3<f64>],
+    external_torque: &'a [Vector3<f64>],
 }
 
 impl Simulation {
@@ -66,6 +87,7 @@ impl Simulation {
         let model = ContactModel::from_names(&settings.normal_model, &settings.tangential_model, &settings.rolling_model)?
             .with_rolling_damping_ratio(settings.rolling_damping_ratio)?;
         let table = PairTable::new(&settings.materials)?;
+        walls.validate_materials(settings.materials.len())?;
         check_settings(&settings)?;
         let mut store = ParticleStore::default();
         for (index, p) in particles.iter().enumerate() {
@@ -127,6 +149,9 @@ impl Simulation {
             step: 0,
             time: 0.0,
             last_overlap: OverlapRecord::default(),
+            near_wall: Vec::new(),
+            wall_travel: 0.0,
+            stage_times: StageTimes::default(),
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
@@ -188,19 +213,30 @@ impl Simulation {
     pub fn step(&mut self) -> DemResult<()> {
         let half_dt = 0.5 * self.dt;
         let gravity = self.settings.gravity;
-        half_kick(&mut self.store, half_dt, gravity);
-        let report = drift(&mut self.store, self.dt, &self.neighbours.reference);
+        let clock = std::time::Instant::now();
+        let report = kick_drift(&mut self.store, half_dt, self.dt, gravity, &self.neighbours.reference);
         self.walls.advance(self.dt);
+        self.wall_travel += self.max_wall_speed() * self.dt;
         self.step += 1;
         self.time += self.dt;
         if !report.all_finite {
             return Err(self.non_finite_error());
         }
-        if report.max_displacement_squared > self.neighbours.trigger_distance * self.neighbours.trigger_distance {
+        let mut clock2 = std::time::Instant::now();
+        self.stage_times.integration += (clock2 - clock).as_secs_f64();
+        let trigger = self.neighbours.trigger_distance;
+        if report.max_displacement_squared > trigger * trigger || self.wall_travel > trigger {
             self.rebuild_neighbours();
+            let now = std::time::Instant::now();
+            self.stage_times.neighbour_search += (now - clock2).as_secs_f64();
+            clock2 = now;
         }
         self.compute_forces();
-        if !half_kick(&mut self.store, half_dt, gravity) {
+        let clock3 = std::time::Instant::now();
+        self.stage_times.forces += (clock3 - clock2).as_secs_f64();
+        let finite = half_kick(&mut self.store, half_dt, gravity);
+        self.stage_times.integration += clock3.elapsed().as_secs_f64();
+        if !finite {
             return Err(self.non_finite_error());
         }
         if self.last_overlap.ratio > self.settings.blow_up_overlap {
@@ -217,6 +253,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Recreates what a restart file does not hold (scratch buffers, timers).
+    pub(crate) fn after_restart_load(&mut self) {
+        let chunks = self.neighbours.chunk_start.len().saturating_sub(1);
+        self.wall_history.resize(chunks, Vec::new());
+        self.wall_history_next = vec![Vec::new(); chunks];
+        self.stage_times = StageTimes::default();
+    }
+
     pub(crate) fn rebuild_neighbours_public(&mut self) {
         self.rebuild_neighbours();
     }
@@ -225,8 +269,30 @@ impl Simulation {
         &self.wall_history_next
     }
 
+    fn max_wall_speed(&self) -> f64 {
+        let planes = self.walls.planes.iter().map(|p| p.velocity.norm());
+        let meshes = self.walls.meshes.iter().map(|m| m.velocity.norm());
+        planes.chain(meshes).fold(0.0, f64::max)
+    }
+
     fn rebuild_neighbours(&mut self) {
         self.neighbours.rebuild(&mut self.store);
+        // Particles within the skin of a wall (a particle and a wall each move less than half
+        // the skin before the next rebuild, so no other particle can reach a wall until then).
+        let n = self.store.len();
+        self.near_wall.clear();
+        self.near_wall.resize(n.div_ceil(64), 0);
+        self.wall_travel = 0.0;
+        if !self.walls.is_empty() {
+            let mut buffer = Vec::new();
+            let skin = self.neighbours.skin;
+            for i in 0..n {
+                self.walls.contacts(&self.store.position[i], self.store.radius[i] + skin, &mut buffer);
+                if !buffer.is_empty() {
+                    self.near_wall[i / 64] |= 1 << (i % 64);
+                }
+            }
+        }
         // Carry the wall history through the reorder and into the new chunks.
         let old_to_new = self.neighbours.last_old_to_new();
         let mut all: Vec<WallHistoryEntry> = self.wall_history.drain(..).flatten().collect();
@@ -244,6 +310,7 @@ impl Simulation {
             }
             self.wall_history[c].push(entry);
         }
+        self.neighbours.release_scratch();
     }
 
     /// Evaluates all contact forces and torques (plus the external ones) at the current state.
@@ -261,9 +328,9 @@ impl Simulation {
             material,
             external_force,
             external_torque,
+            ..
         } = &mut self.store;
-        reset_forces(force, external_force);
-        reset_forces(torque, external_torque);
+        let (external_force, external_torque) = (&external_force[..], &external_torque[..]);
         let particles = ParticleView {
             position,
             velocity,
@@ -283,7 +350,14 @@ impl Simulation {
             table: &self.table,
             dt: self.dt,
         };
-        let wall_pass = WallPass { particles, walls: &self.walls, model: &self.model, table: &self.table, dt: self.dt };
+        let wall_pass = WallPass {
+            particles,
+            walls: &self.walls,
+            model: &self.model,
+            table: &self.table,
+            dt: self.dt,
+            near_wall: &self.near_wall,
+        };
         let chunk_start = &neighbours.chunk_start;
         let chunks = chunk_start.len() - 1;
         let offsets = &neighbours.offsets;
@@ -339,20 +413,30 @@ impl Simulation {
                     rolling: rl,
                     wall_old: &self.wall_history[chunk],
                     wall_new,
+                    external_force: if phase == 0 && !external_force.is_empty() { &external_force[start..end] } else { &[] },
+                    external_torque: if phase == 0 && !external_torque.is_empty() { &external_torque[start..end] } else { &[] },
                 });
             }
             let run = |task: ChunkTask| -> OverlapRecord {
+                if phase == 0 {
+                    reset_forces(task.force, task.external_force);
+                    reset_forces(task.torque, task.external_torque);
+                }
                 let owners = chunk_start[task.chunk] as usize..chunk_start[task.chunk + 1] as usize;
                 let pairs = pair_pass.run(owners.clone(), task.base, task.force, task.torque, task.tangential, task.rolling);
                 let walls = wall_pass.run(owners, task.base, task.force, task.torque, task.wall_old, task.wall_new);
                 pairs.max(walls)
             };
             #[cfg(feature = "parallel")]
-            let results: Vec<OverlapRecord> = tasks.into_par_iter().map(run).collect();
-            #[cfg(not(feature = "parallel"))]
-            let results: Vec<OverlapRecord> = tasks.into_iter().map(run).collect();
-            for r in results {
-                record = record.max(r);
+            if use_threads() {
+                let results: Vec<OverlapRecord> = tasks.into_par_iter().map(run).collect();
+                for r in results {
+                    record = record.max(r);
+                }
+                continue;
+            }
+            for task in tasks {
+                record = record.max(run(task));
             }
         }
         std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);

@@ -7,7 +7,7 @@ mod pair_forces;
 mod settings;
 mod wall_forces;
 
-pub use engine::Simulation;
+pub use engine::{Simulation, StageTimes};
 pub use pair_forces::OverlapRecord;
 pub use settings::DemSettings;
 pub use wall_forces::WallHistoryEntry;

@@ -124,7 +124,7 @@ impl PairPass<'_> {
                     continue;
                 }
                 let distance = distance_squared.sqrt();
-                let n = d / distance;
+                let n = d * (1.0 / distance);
                 let overlap = reach - distance;
                 let mj = s.mass[j];
                 let wj = s.angular_velocity[j];
@@ -140,11 +140,15 @@ impl PairPass<'_> {
                 } else {
                     0.0
                 };
+                // One division for both effective quantities (products commute exactly, so the
+                // pair values do not depend on which side evaluates).
+                let mass_sum = mi + mj;
+                let inverse = 1.0 / (reach * mass_sum);
                 let geometry = ContactGeometry {
                     normal: n,
                     overlap,
-                    effective_radius: ri * rj / reach,
-                    effective_mass: mi * mj / (mi + mj),
+                    effective_radius: ri * rj * mass_sum * inverse,
+                    effective_mass: mi * mj * reach * inverse,
                     relative_velocity,
                     relative_angular_velocity: wi - wj,
                     rolling_inertia,
@@ -162,10 +166,10 @@ impl PairPass<'_> {
                 let jl = j - base;
                 force[jl] -= result.force;
                 torque[jl] -= result.rolling_torque + moment * rj;
-                let ratio = overlap / (2.0 * ri.min(rj));
-                if ratio > record.ratio {
+                let smaller = ri.min(rj);
+                if overlap > record.ratio * 2.0 * smaller {
                     let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
-                    record = OverlapRecord { ratio, index, partner: Some(partner), wall: None };
+                    record = OverlapRecord { ratio: overlap / (2.0 * smaller), index, partner: Some(partner), wall: None };
                 }
             }
             force[i - base] += fi;

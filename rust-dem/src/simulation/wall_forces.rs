@@ -78,6 +78,9 @@ pub struct WallPass<'a> {
     pub table: &'a PairTable,
     /// Time step, s.
     pub dt: f64,
+    /// One bit per particle: set when the particle was within the skin of some wall at the last
+    /// neighbour build; only those particles are tested against the walls.
+    pub near_wall: &'a [u64],
 }
 
 impl WallPass<'_> {
@@ -97,9 +100,15 @@ impl WallPass<'_> {
         let epsd = self.model.rolling == RollingModel::Epsd;
         let mut record = OverlapRecord::default();
         new.clear();
+        if self.walls.is_empty() {
+            return record;
+        }
         let mut cursor = 0usize;
         let mut buffer = Vec::new();
         for i in owners {
+            if self.near_wall[i / 64] & (1 << (i % 64)) == 0 {
+                continue;
+            }
             while cursor < old.len() && (old[cursor].particle as usize) < i {
                 cursor += 1;
             }
