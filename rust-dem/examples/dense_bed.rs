@@ -10,7 +10,10 @@
 //! dt = 5e-6 s; neighbour skin 0.5 mm (LIGGGHTS `neighbor 0.0005 bin`).
 //!
 //!     cargo run --release --example dense_bed -- [--steps 4000] [--nx 59] [--ny 11] [--nz 48]
-//!                                                 [--report 2000]
+//!                                                 [--report 2000] [--on-floor]
+//!
+//! `--on-floor` puts the lowest layer on the floor (centres at z = 1.25 mm + k * 2.5 mm) instead of
+//! 1.25 mm above it, so every contact carries load from the first step (the scaling benchmark).
 //!
 //! Threads: RAYON_NUM_THREADS (rayon's default: one per core). Timing covers the step loop only
 //! (as LIGGGHTS' "Loop time"), not the set-up. Output lines are `key value` for bench/dense-bed.sh.
@@ -64,6 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ny = argument(&args, "--ny", 11)? as usize;
     let nz = argument(&args, "--nz", 48)? as usize;
     let report = argument(&args, "--report", 2000)?.max(1);
+    let on_floor = args.iter().any(|a| a == "--on-floor");
     if (nz as f64 + 1.0) * SPACING > HEIGHT {
         return Err(format!("--nz {nz} does not fit below the lid at {HEIGHT} m").into());
     }
@@ -86,12 +90,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Lattice points (i, j, k) * spacing, i = 1..nx etc.: the region's faces sit a quarter spacing
     // beyond the last sphere surfaces, so exactly those points fit.
+    let z_shift = if on_floor { -0.5 * SPACING } else { 0.0 };
     let region = AxisBox::new(
-        Vector3::repeat(0.25 * SPACING),
-        Vector3::new((nx as f64 + 0.75) * SPACING, (ny as f64 + 0.75) * SPACING, (nz as f64 + 0.75) * SPACING),
+        Vector3::new(0.25 * SPACING, 0.25 * SPACING, 0.25 * SPACING + z_shift),
+        Vector3::new((nx as f64 + 0.75) * SPACING, (ny as f64 + 0.75) * SPACING, (nz as f64 + 0.75) * SPACING + z_shift),
     )?;
     let fill = LatticeFill {
-        origin: Some(Vector3::repeat(SPACING)),
+        origin: Some(Vector3::new(SPACING, SPACING, SPACING + z_shift)),
         ..LatticeFill::touching(Lattice::SimpleCubic, SPACING)
     };
     let particles = lattice_fill(&region, &fill)?;

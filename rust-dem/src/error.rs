@@ -122,7 +122,7 @@ pub enum DemError {
     },
 
     /// A particle file (`x y z d` lines or OpenFOAM `kinematicCloudPositions`) has a bad line.
-    #[error("particle file '{path}', line {line}: {reason}")]
+    #[error("particle file '{path}'{}: {reason}", if *.line == 0 { String::new() } else { format!(", line {}", .line) })]
     ParticleFile {
         /// Path of the file.
         path: String,
