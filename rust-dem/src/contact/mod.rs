@@ -2,6 +2,10 @@
 //! Mindlin tangential force with history and Coulomb limit, optional rolling resistance
 //! (constant torque or EPSD), composed by name in [`ContactModel`].
 //!
+//! The damping factor is derived from the coefficient of restitution so that the clamped Hertz
+//! contact realises it (restitution_calibration.rs; the LIGGGHTS/Tsuji formula is available as
+//! [`RestitutionDamping::Tsuji`] through [`PairTable::with_damping`]).
+//!
 //! Not included: cohesion, adhesion (JKR), plasticity, twisting resistance.
 
 pub mod contact_model;
