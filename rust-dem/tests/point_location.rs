@@ -116,8 +116,9 @@ fn convex_fast_path_agrees_with_the_tetrahedron_test() {
     let mesh = skewed_polyhedral_mesh();
     let locator = CellLocator::new(&mesh);
     let convex = locator.n_convex_cells();
-    println!("{} of {} cells use the convex fast path", convex, mesh.n_cells());
-    assert!(convex > 0 && convex < mesh.n_cells(), "both paths must be exercised");
+    let star = locator.n_star_cells();
+    println!("{convex} of {} cells convex, {star} star-shaped (all tetrahedra positive)", mesh.n_cells());
+    assert!(convex > 0 && convex < star, "the convex and the star path must both be exercised");
     let mut random = ChaCha8Rng::seed_from_u64(17);
     let mut disagreements = 0;
     let mut inside = 0;

@@ -108,3 +108,35 @@ where
         .collect();
     Ok(values)
 }
+
+#[cfg(test)]
+mod tests {
+    //! Reference: interpolation of a field that is linear in space. The inverse-distance scheme is
+    //! exact at a cell centre; the mapping-weights scheme returns the weighted mean of cell values,
+    //! computed here by hand for the centre model (weight 1 -> the cell value).
+    use super::*;
+    use crate::coupling::mesh_builder::{box_mesh, BoxMeshSpec};
+    use crate::coupling::void_fraction::VoidFractionModel;
+    use crate::coupling::CellLocator;
+
+    #[test]
+    fn schemes_on_a_linear_field() {
+        let mesh = box_mesh(&BoxMeshSpec::regular([5, 5, 5], Vector3::zeros(), Vector3::repeat(1.0))).expect("mesh");
+        let locator = CellLocator::new(&mesh);
+        let field: Vec<f64> = mesh.cell_centres().iter().map(|c| 1.0 + 2.0 * c.x - c.y + 0.5 * c.z).collect();
+        let positions = vec![mesh.cell_centres()[62], Vector3::new(0.33, 0.52, 0.71)];
+        let mapping = VoidFractionModel::Centre.map(&mesh, &locator, &positions, &[0.01, 0.01], &[]).expect("maps");
+        let at = |scheme| interpolate(scheme, &mesh, &mapping.weights, &mapping.centre_cells, &positions, &field, 0.0).expect("ok");
+        let idw = at(InterpolationScheme::InverseDistance);
+        assert!((idw[0] - field[62]).abs() < 1e-14);
+        // Between centres the value lies within the range of the stencil.
+        let cell = mapping.centre_cells[1].expect("inside");
+        let (low, high) = mesh.cell_neighbours(cell).iter().fold((field[cell], field[cell]), |(l, h), (n, _)| (l.min(field[*n]), h.max(field[*n])));
+        assert!(idw[1] >= low && idw[1] <= high);
+        let weighted = at(InterpolationScheme::MappingWeights);
+        let cell_values = at(InterpolationScheme::Cell);
+        assert_eq!(weighted[1], field[cell]);
+        assert_eq!(cell_values[1], field[cell]);
+        assert!(InterpolationScheme::from_name("cellPoint").unwrap_err().to_string().contains("mappingWeights, cell, inverseDistance"));
+    }
+}

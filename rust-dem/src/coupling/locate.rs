@@ -24,6 +24,11 @@
 //! boundary. Degenerate fan triangles (area below 1e-12 of their face's, e.g. at the hanging
 //! nodes of snappyHexMesh's refined faces) bound nothing - their tetrahedra are empty - and are
 //! skipped. Non-convex cells (warped faces, snapped cells) use the tetrahedron test itself.
+//! Cells that are not convex but whose tetrahedra all have positive volume ("star" cells: the
+//! centre strictly inside every triangle's plane, as in nearly all snapped cells) accept a point
+//! that is inside all the triangle planes without further work: the cones of the tetrahedra cover
+//! every direction from the centre exactly once, so such a point is inside the tetrahedron whose
+//! cone holds it. Other points of those cells get the tetrahedron test.
 //! [`CellLocator::point_in_cell_tets`] is the unaccelerated test, for checks.
 //!
 //! Search: a uniform background grid of cell bounding boxes (about one cell per bin), each bin
@@ -124,6 +129,9 @@ pub struct CellLocator {
     face_triangle_offsets: Vec<usize>,
     face_triangles: Vec<FaceTriangle>,
     cell_is_convex: Vec<bool>,
+    /// Every tetrahedron of the cell has positive volume (the centre strictly inside every
+    /// boundary triangle's plane): then a point inside all those planes is inside the cell.
+    cell_is_star: Vec<bool>,
     face_unit_normals: Vec<Vector3<f64>>,
     cell_bounds: Vec<Bounds>,
     mesh_bounds: Bounds,
@@ -238,30 +246,35 @@ impl CellLocator {
             face_triangle_offsets.push(face_triangles.len());
         }
         let mut cell_is_convex = Vec::with_capacity(mesh.n_cells());
+        let mut cell_is_star = Vec::with_capacity(mesh.n_cells());
         for (cell, bounds) in cell_bounds.iter().enumerate() {
             let tolerance = 1e-12 * (bounds.max - bounds.min).norm();
             let mut convex = true;
-            'faces: for &face in mesh.cell_faces(cell) {
+            let mut star = true;
+            for &face in mesh.cell_faces(cell) {
                 let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
                 for triangle in &face_triangles[face_triangle_offsets[face]..face_triangle_offsets[face + 1]] {
                     if triangle.normal == Vector3::zeros() {
                         continue;
                     }
                     if sign * (centres[cell] - triangle.base).dot(&triangle.normal) >= -tolerance {
+                        star = false;
                         convex = false;
-                        break 'faces;
                     }
-                    for &other_face in mesh.cell_faces(cell) {
-                        for &point in mesh.face(other_face) {
-                            if sign * (points[point] - triangle.base).dot(&triangle.normal) > tolerance {
-                                convex = false;
-                                break 'faces;
+                    if convex {
+                        'points: for &other_face in mesh.cell_faces(cell) {
+                            for &point in mesh.face(other_face) {
+                                if sign * (points[point] - triangle.base).dot(&triangle.normal) > tolerance {
+                                    convex = false;
+                                    break 'points;
+                                }
                             }
                         }
                     }
                 }
             }
             cell_is_convex.push(convex);
+            cell_is_star.push(star);
         }
 
         let face_unit_normals = mesh.face_areas().iter().map(|area| area / (area.norm() + VSMALL)).collect();
@@ -270,6 +283,7 @@ impl CellLocator {
             face_triangle_offsets,
             face_triangles,
             cell_is_convex,
+            cell_is_star,
             face_unit_normals,
             cell_bounds,
             mesh_bounds,
@@ -328,17 +342,23 @@ impl CellLocator {
         &self.tet_base_points
     }
 
+    /// Number of cells whose tetrahedra all have positive volume (see the module docs).
+    pub fn n_star_cells(&self) -> usize {
+        self.cell_is_star.iter().filter(|star| **star).count()
+    }
+
     /// Number of cells that use the convex fast path (see the module docs).
     pub fn n_convex_cells(&self) -> usize {
         self.cell_is_convex.iter().filter(|convex| **convex).count()
     }
 
     /// Calls `action(face, point on plane, outward unit normal)` for every boundary triangle plane
-    /// of a convex cell and returns true; returns false (and calls nothing) for a non-convex cell.
-    /// A point is in a convex cell when (x - point on plane) . normal <= 1e-15 m for all planes.
-    pub fn for_each_convex_plane(&self, mesh: &FoamMesh, cell: usize, mut action: impl FnMut(usize, &Vector3<f64>, Vector3<f64>)) -> bool {
-        if !self.cell_is_convex[cell] {
-            return false;
+    /// of a star cell (all tetrahedra positive) and returns `Some(convex)`; returns `None` (and
+    /// calls nothing) for other cells. A point within 1e-15 m of the inner side of all planes is in
+    /// the cell; one beyond a plane is outside if the cell is convex, and undecided otherwise.
+    pub fn for_each_boundary_plane(&self, mesh: &FoamMesh, cell: usize, mut action: impl FnMut(usize, &Vector3<f64>, Vector3<f64>)) -> Option<bool> {
+        if !self.cell_is_star[cell] {
+            return None;
         }
         for &face in mesh.cell_faces(cell) {
             let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
@@ -346,7 +366,7 @@ impl CellLocator {
                 action(face, &triangle.base, sign * triangle.normal);
             }
         }
-        true
+        Some(self.cell_is_convex[cell])
     }
 
     /// For a convex cell, the largest signed distance (m) of `point` from the cell's boundary
@@ -369,14 +389,16 @@ impl CellLocator {
     /// OpenFOAM's `pointInCell(point, cell, CELL_TETS)`, through the convex fast path where it
     /// applies.
     pub fn point_in_cell(&self, mesh: &FoamMesh, point: &Vector3<f64>, cell: usize) -> bool {
-        if !self.cell_is_convex[cell] {
+        if !self.cell_is_star[cell] {
             return self.point_in_cell_tets(mesh, point, cell);
         }
         for &face in mesh.cell_faces(cell) {
             let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
             for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
                 if sign * (point - triangle.base).dot(&triangle.normal) > SMALL {
-                    return false;
+                    // Beyond a boundary plane: outside a convex cell, but a non-convex cell may
+                    // still hold the point in a fold.
+                    return !self.cell_is_convex[cell] && self.point_in_cell_tets(mesh, point, cell);
                 }
             }
         }

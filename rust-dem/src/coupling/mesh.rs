@@ -131,6 +131,9 @@ pub struct FoamMesh {
     wall_triangles: Vec<WallTriangle>,
 }
 
+/// Cell centres, cell volumes, face areas, face centres.
+type Geometry = (Vec<Vector3<f64>>, Vec<f64>, Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+
 fn mesh_error(text: String) -> CouplingError {
     CouplingError::Mesh(text)
 }
@@ -209,7 +212,7 @@ impl FoamMesh {
     /// Wall triangles are made for every patch of type `wall`; use
     /// [`FoamMesh::set_particle_wall_patches`] to choose others.
     pub fn from_bridge(arrays: MeshArrays<'_>, patches: &[PatchInfo]) -> CouplingResult<Self> {
-        if arrays.points.len() % 3 != 0 {
+        if !arrays.points.len().is_multiple_of(3) {
             return Err(mesh_error(format!(
                 "points has {} values, not a multiple of 3",
                 arrays.points.len()
@@ -284,7 +287,7 @@ impl FoamMesh {
         face_offsets: Vec<usize>,
         owner: Vec<usize>,
         neighbour: Vec<usize>,
-        geometry: Option<(Vec<Vector3<f64>>, Vec<f64>, Vec<Vector3<f64>>, Vec<Vector3<f64>>)>,
+        geometry: Option<Geometry>,
         patch_infos: &[PatchInfo],
     ) -> CouplingResult<Self> {
         let n_faces = owner.len();
@@ -599,7 +602,7 @@ fn compute_geometry(
     owner: &[usize],
     neighbour: &[usize],
     n_cells: usize,
-) -> (Vec<Vector3<f64>>, Vec<f64>, Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+) -> Geometry {
     let n_faces = owner.len();
     let mut face_centres = Vec::with_capacity(n_faces);
     let mut face_areas = Vec::with_capacity(n_faces);

@@ -164,7 +164,7 @@ pub fn box_mesh(spec: &BoxMeshSpec) -> CouplingResult<FoamMesh> {
             }
         }
     }
-    let is_split = |i: usize, j: usize, k: usize| spec.split_prisms && (i + j + k) % 2 == 0;
+    let is_split = |i: usize, j: usize, k: usize| spec.split_prisms && (i + j + k).is_multiple_of(2);
     let mut cells: Vec<Vec<Vec<usize>>> = Vec::new();
     for k in 0..nz {
         for j in 0..ny {

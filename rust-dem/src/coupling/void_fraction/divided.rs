@@ -34,8 +34,10 @@ fn shell_radii() -> [f64; 2] {
     [(8.0_f64 / 29.0).cbrt(), (22.0_f64 / 29.0).cbrt()]
 }
 
-/// Inside test of all 28 satellites against a convex centre cell at once. Returns, per satellite,
-/// `None` when it is inside, else the face it is furthest beyond (where a search continues).
+/// Inside test of all 28 satellites against the centre cell at once (star cells, see `locate`).
+/// Returns, per satellite, `None` when it is inside, else the face it is furthest beyond (where a
+/// search continues), plus whether the cell is convex (if not, a point beyond a plane may still
+/// be in the cell and is searched from the centre cell itself).
 /// Uses the layout's symmetry: per plane, the projections of the 14 unit directions are
 /// +-n_x, +-n_y, +-n_z and (+-n_x +-n_y +-n_z)/sqrt(3), so each plane costs one dot product and
 /// 28 multiply-adds. Same tolerance as the point test (1e-15 m); the result can differ from
@@ -46,12 +48,12 @@ fn satellites_in_convex_cell(
     cell: usize,
     position: &Vector3<f64>,
     shells: [f64; 2],
-) -> Option<[Option<usize>; POINTS_PER_PARTICLE - 1]> {
+) -> Option<([Option<usize>; POINTS_PER_PARTICLE - 1], bool)> {
     const SMALL: f64 = 1e-15;
     let diagonal = 1.0 / 3.0_f64.sqrt();
     let mut exit_face = [None; POINTS_PER_PARTICLE - 1];
     let mut violation = [SMALL; POINTS_PER_PARTICLE - 1];
-    let convex = locator.for_each_convex_plane(mesh, cell, |face, base, normal| {
+    let convex = locator.for_each_boundary_plane(mesh, cell, |face, base, normal| {
         let distance = (position - base).dot(&normal);
         let mut projections = [0.0; 14];
         let mut index = 0;
@@ -79,7 +81,7 @@ fn satellites_in_convex_cell(
             }
         }
     });
-    convex.then_some(exit_face)
+    convex.map(|convex| (exit_face, convex))
 }
 
 /// The 28 satellite offsets for a unit radius, inner shell first.
@@ -109,6 +111,9 @@ pub fn unit_satellite_offsets() -> [Vector3<f64>; POINTS_PER_PARTICLE - 1] {
     offsets
 }
 
+/// A particle's centre cell and its (cell, weight) pairs.
+type ParticlePairs = (Option<usize>, Vec<(usize, f64)>);
+
 fn particle_pairs(
     mesh: &FoamMesh,
     locator: &CellLocator,
@@ -117,7 +122,7 @@ fn particle_pairs(
     position: &Vector3<f64>,
     radius: f64,
     hint: Option<usize>,
-) -> (Option<usize>, Vec<(usize, f64)>) {
+) -> ParticlePairs {
     let share = 1.0 / POINTS_PER_PARTICLE as f64;
     let centre_cell = locator.locate(mesh, position, hint);
     let exits = centre_cell.and_then(|cell| satellites_in_convex_cell(locator, mesh, cell, position, [radius * shells[0], radius * shells[1]]));
@@ -130,14 +135,14 @@ fn particle_pairs(
     let mut n_found = 0u32;
     for (index, offset) in offsets.iter().enumerate() {
         let start = match (&exits, centre_cell) {
-            (Some(exits), Some(centre)) => match exits[index] {
+            (Some((exits, convex)), Some(centre)) => match exits[index] {
                 None => {
                     add(centre);
                     n_found += 1;
                     continue;
                 }
                 // Continue the search in the cell across the face the point is furthest beyond.
-                Some(face) if face < mesh.n_internal_faces() => {
+                Some(face) if *convex && face < mesh.n_internal_faces() => {
                     let owner = mesh.owner()[face];
                     Some(if owner == centre { mesh.neighbour()[face] } else { owner })
                 }
@@ -182,10 +187,10 @@ pub fn map_divided(
     let shells = shell_radii();
     let compute = |index: usize| particle_pairs(mesh, locator, &offsets, shells, &positions[index], radii[index], hint_of(index));
     #[cfg(feature = "parallel")]
-    let per_particle: Vec<(Option<usize>, Vec<(usize, f64)>)> =
+    let per_particle: Vec<ParticlePairs> =
         (0..positions.len()).into_par_iter().with_min_len(256).map(compute).collect();
     #[cfg(not(feature = "parallel"))]
-    let per_particle: Vec<(Option<usize>, Vec<(usize, f64)>)> = (0..positions.len()).map(compute).collect();
+    let per_particle: Vec<ParticlePairs> = (0..positions.len()).map(compute).collect();
 
     let mut weights = ParticleCellWeights::new();
     let mut centre_cells = Vec::with_capacity(positions.len());
