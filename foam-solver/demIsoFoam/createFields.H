@@ -82,23 +82,6 @@ const transportModel& transport =
   : static_cast<const transportModel&>(singlePhasePtr())
 );
 
-// Surface tension force density on the faces, sigma kappa grad(alpha);
-// zero in a single-phase case
-auto interfaceForce = [&]() -> tmp<surfaceScalarField>
-{
-    if (twoPhase)
-    {
-        return mixturePtr->surfaceTensionForce();
-    }
-
-    return tmp<surfaceScalarField>::New
-    (
-        IOobject("surfaceTensionForce", runTime.timeName(), mesh),
-        mesh,
-        dimensionedScalar(dimForce/dimVolume, Zero)
-    );
-};
-
 // Phase densities; both are rho in a single-phase case
 const dimensionedScalar rhoSinglePhase
 (

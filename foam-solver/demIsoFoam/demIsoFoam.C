@@ -33,7 +33,9 @@ Description
 
         laplacian(eps_f^2 rAUf, p_rgh) = d(eps)/dt + div(eps_f phiHbyA).
 
-    The viscous stress is div(eps tau) (divDevRhoReff with eps rho). Ksl
+    The Rhie-Chow time correction (ddtCorr) compares phi.oldTime() with the
+    flux of (eps U).oldTime(), so a steady flow through a jump of eps gets
+    none. The viscous stress is div(eps tau) (divDevRhoReff with eps rho). Ksl
     (kg/m3/s), Us (m/s) and forceDensity (N/m3) are the exchange fields the
     Rust side fills (zero without particles). With eps = 1 every equation is
     interIsoFoam's (interface: isoAdvector) or interFoam's (MULES), term by
@@ -100,6 +102,7 @@ int main(int argc, char *argv[])
     #include "createTimeControls.H"
     #include "createFields.H"
     #include "initCorrectPhi.H"
+    #include "interfaceForce.H"
 
     turbulence->validate();
 
