@@ -43,6 +43,9 @@ use super::mesh::FoamMesh;
 pub const SMOOTHING_TOLERANCE: f64 = 1e-12;
 /// Block length of the fixed-order reductions.
 const BLOCK: usize = 4096;
+/// Below this many cells threads cost more than they save; the result is the same either way.
+#[cfg(feature = "parallel")]
+const PARALLEL_MIN_CELLS: usize = 32768;
 
 /// Which OpenFOAM deltaCoeffs the face weights match (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -145,7 +148,11 @@ fn fixed_order_sum(values: impl Fn(usize) -> f64 + Sync, n: usize) -> f64 {
         sum
     };
     #[cfg(feature = "parallel")]
-    let partial: Vec<f64> = (0..n_blocks).into_par_iter().map(block_sum).collect();
+    let partial: Vec<f64> = if n >= PARALLEL_MIN_CELLS {
+        (0..n_blocks).into_par_iter().map(block_sum).collect()
+    } else {
+        (0..n_blocks).map(block_sum).collect()
+    };
     #[cfg(not(feature = "parallel"))]
     let partial: Vec<f64> = (0..n_blocks).map(block_sum).collect();
     partial.iter().sum()
@@ -224,8 +231,10 @@ impl SmoothingOperator {
     /// y = A x, with A the volume-weighted smoothing matrix (m3 per unit of x).
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         #[cfg(feature = "parallel")]
-        y.par_iter_mut().enumerate().with_min_len(BLOCK).for_each(|(cell, value)| *value = self.row_product(cell, x));
-        #[cfg(not(feature = "parallel"))]
+        if y.len() >= PARALLEL_MIN_CELLS {
+            y.par_iter_mut().enumerate().with_min_len(BLOCK).for_each(|(cell, value)| *value = self.row_product(cell, x));
+            return;
+        }
         for (cell, value) in y.iter_mut().enumerate() {
             *value = self.row_product(cell, x);
         }
