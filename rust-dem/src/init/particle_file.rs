@@ -21,7 +21,7 @@ use super::size_distribution::SizeDistribution;
 use crate::error::{DemError, DemResult};
 
 /// What the reader cannot find in the file itself.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ParticleFileOptions {
     /// Diameters for files without them (OpenFOAM position lists); ignored for `x y z d` files.
     /// Default None: such a file is an error.
@@ -30,12 +30,6 @@ pub struct ParticleFileOptions {
     pub seed: u64,
     /// Material index of every particle (default 0).
     pub material: u16,
-}
-
-impl Default for ParticleFileOptions {
-    fn default() -> Self {
-        Self { sizes: None, seed: 0, material: 0 }
-    }
 }
 
 /// Reads a particle file (either format).
