@@ -24,7 +24,7 @@
 //! ```
 //!
 //! (m* = 1, 4/3 E* sqrt(R*) = 1, impact speed 1) with classical Runge-Kutta, step 1e-3; the
-//! restitution is -x' when x returns to 0. Accuracy about 1e-5 in e; cost about 1 ms per
+//! restitution is -x' when x returns to 0. Accuracy about 1e-5 in e; cost a few milliseconds per
 //! distinct restitution value, paid once when the pair table is built. Thornton, Cummins &
 //! Cleary (2013) give a polynomial fit of the same relation; this computes it directly.
 //!
@@ -114,15 +114,31 @@ pub fn calibrated_damping_factor(restitution: f64) -> f64 {
         high = low;
         low *= 2.0;
     }
-    for _ in 0..60 {
-        let middle = 0.5 * (low + high);
-        if hertz_restitution(middle) > restitution {
-            high = middle;
-        } else {
-            low = middle;
+    // Illinois variant of regula falsi on f(beta) = e(beta) - e: converges in a handful of
+    // integrations; the bracket always holds the root.
+    let target = restitution;
+    let (mut f_low, mut f_high) = (hertz_restitution(low) - target, hertz_restitution(high) - target);
+    let mut side = 0i8;
+    for _ in 0..100 {
+        let guess = if f_high != f_low { high - f_high * (high - low) / (f_high - f_low) } else { 0.5 * (low + high) };
+        let f_guess = hertz_restitution(guess) - target;
+        if f_guess.abs() < 1e-12 || (high - low).abs() < 1e-12 {
+            return guess;
         }
-        if high - low < 1e-10 * (1.0 + high.abs()) {
-            break;
+        if (f_guess > 0.0) == (f_high > 0.0) {
+            high = guess;
+            f_high = f_guess;
+            if side == 1 {
+                f_low *= 0.5;
+            }
+            side = 1;
+        } else {
+            low = guess;
+            f_low = f_guess;
+            if side == -1 {
+                f_high *= 0.5;
+            }
+            side = -1;
         }
     }
     0.5 * (low + high)
