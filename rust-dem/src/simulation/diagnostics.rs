@@ -164,6 +164,15 @@ impl Simulation {
         self.stage_times
     }
 
+    /// Sets all contact history (tangential and rolling springs, pairs and walls) to zero. Only
+    /// for tests that show a result depends on the history.
+    #[doc(hidden)]
+    pub fn forget_contact_history_for_testing(&mut self) {
+        self.neighbours.tangential.iter_mut().for_each(|t| *t = Vector3::zeros());
+        self.neighbours.rolling.iter_mut().for_each(|t| *t = Vector3::zeros());
+        self.wall_history.iter_mut().for_each(|w| w.clear());
+    }
+
     /// Number of neighbour-list builds so far.
     pub fn neighbour_builds(&self) -> u64 {
         self.neighbours.builds
