@@ -4,6 +4,9 @@
 //! its region (face, edge or vertex; [`closest_point_on_triangle`]) give a candidate contact.
 //! Candidates are then filtered so that a surface is touched once:
 //!
+//! 0. An edge or vertex candidate whose centre lies on the face normal through the closest point
+//!    (the centre projects onto the triangle's boundary, e.g. onto the diagonal of a flat quad)
+//!    is a face contact with the exact face normal.
 //! 1. Candidates are ordered: faces before edges before vertices, deeper overlap first, then by
 //!    triangle index (deterministic).
 //! 2. A candidate is dropped when its contact point lies on or behind the tangent plane of a
@@ -136,6 +139,51 @@ impl TriangleMesh {
         };
         mesh.rebin(None);
         Ok(mesh)
+    }
+
+    /// Builds the mesh from polygonal faces (e.g. an OpenFOAM wall patch: vertex indices of each
+    /// face, in order around it), fan-triangulated from each face's first vertex. Fan triangles of
+    /// zero area (collinear points, as on faces split by mesh refinement) are left out; they cover
+    /// nothing. Faces must be convex (all OpenFOAM faces of blockMesh and snappyHexMesh meshes
+    /// are, up to warping). Errors name the face: fewer than 3 vertices, an index beyond the
+    /// vertex list, or no area at all.
+    pub fn from_polygons<P: AsRef<[u32]>>(
+        vertices: Vec<Vector3<f64>>,
+        faces: &[P],
+        velocity: Vector3<f64>,
+        material: u16,
+    ) -> Result<Self, DemError> {
+        let mut triangles = Vec::new();
+        for (f, face) in faces.iter().enumerate() {
+            let face = face.as_ref();
+            let bad = |value: String, valid: &str| DemError::InvalidEntry {
+                entry: format!("mesh faces[{f}]"),
+                value,
+                valid: valid.into(),
+            };
+            if face.len() < 3 {
+                return Err(bad(format!("{face:?}"), "a face needs at least 3 vertices"));
+            }
+            if let Some(&k) = face.iter().find(|&&k| k as usize >= vertices.len()) {
+                return Err(bad(
+                    format!("vertex index {k}"),
+                    &format!("vertex indices must be < {}", vertices.len()),
+                ));
+            }
+            let before = triangles.len();
+            let a = vertices[face[0] as usize];
+            for pair in face[1..].windows(2) {
+                let (b, c) = (vertices[pair[0] as usize], vertices[pair[1] as usize]);
+                let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+                if (b - a).cross(&(c - a)).norm() > 1e-12 * longest * longest {
+                    triangles.push([face[0], pair[0], pair[1]]);
+                }
+            }
+            if triangles.len() == before {
+                return Err(bad(format!("{face:?}"), "a face must have non-zero area"));
+            }
+        }
+        Self::new(vertices, triangles, velocity, material)
     }
 
     /// Vertex positions, m.
@@ -616,6 +664,32 @@ mod tests {
         }
         // Faces, edges and corners all occurred.
         assert!(kinds.iter().all(|&k| k > 200), "{kinds:?}");
+    }
+
+    #[test]
+    fn polygons_with_hanging_nodes() {
+        // A unit square face z = 0 with a hanging node on its first edge (as after refinement),
+        // and a triangle: 3 + 1 triangles, one flat group per face, one contact on the square.
+        let vertices = vec![
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(0.5, 0.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(1.0, 1.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(0.0, 0.0, 1.0),
+        ];
+        let faces: Vec<Vec<u32>> = vec![vec![0, 1, 2, 3, 4], vec![0, 4, 5]];
+        let mesh = TriangleMesh::from_polygons(vertices.clone(), &faces, Vector3::zeros(), 0).unwrap();
+        assert_eq!(mesh.triangles().len(), 3 + 1 - 1); // (0,1,2) is collinear and left out
+        assert_eq!(mesh.groups(), &[0, 0, 2]);
+        let mut out = Vec::new();
+        mesh.append_contacts(0, &Vector3::new(0.6, 0.3, 0.1), 0.2, &mut out);
+        assert_eq!(out.len(), 1);
+        assert!((out[0].overlap - 0.1).abs() < 1e-15);
+        let err = TriangleMesh::from_polygons(vertices.clone(), &[vec![0u32, 1]], Vector3::zeros(), 0).unwrap_err();
+        assert!(err.to_string().contains("faces[0]"), "{err}");
+        let err = TriangleMesh::from_polygons(vertices, &[vec![0u32, 1, 2]], Vector3::zeros(), 0).unwrap_err();
+        assert!(err.to_string().contains("non-zero area"), "{err}");
     }
 
     #[test]
