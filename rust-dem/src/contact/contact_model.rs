@@ -223,7 +223,7 @@ impl ContactModel {
 
     /// Force and rolling torque on this particle for one contact; updates `history`.
     /// Without overlap (`geom.overlap <= 0`) returns zero and resets the history.
-    #[inline]
+    #[inline(always)]
     pub fn force(
         &self,
         props: &PairProps,
@@ -253,7 +253,7 @@ impl ContactModel {
                 force += mindlin_tangential_force(
                     props,
                     normal.sqrt_radius_overlap,
-                    geom.effective_mass,
+                    normal.damping_coefficient,
                     &n,
                     &tangential_velocity,
                     normal.force,

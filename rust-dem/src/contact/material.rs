@@ -109,6 +109,9 @@ pub struct PairProps {
     pub friction: f64,
     /// Pair rolling friction coefficient mu_r, dimensionless.
     pub rolling_friction: f64,
+    /// sqrt(k_t / S_n) = sqrt(4 G* / E*), dimensionless: turns the normal damping coefficient into
+    /// the tangential one without another square root per contact.
+    pub tangential_damping_scale: f64,
 }
 
 impl PairProps {
@@ -135,6 +138,7 @@ impl PairProps {
             damping_factor: damping.damping_factor(restitution),
             friction: harmonic_mean(a.friction, b.friction),
             rolling_friction: harmonic_mean(a.rolling_friction, b.rolling_friction),
+            tangential_damping_scale: (4.0 * effective_shear_modulus / effective_youngs_modulus).sqrt(),
         }
     }
 }

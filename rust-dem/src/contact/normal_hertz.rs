@@ -43,6 +43,8 @@ pub struct HertzNormal {
     pub stiffness: f64,
     /// sqrt(R* delta), m.
     pub sqrt_radius_overlap: f64,
+    /// Normal damping coefficient gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*), kg/s (>= 0).
+    pub damping_coefficient: f64,
 }
 
 /// sqrt(5/6): maps the linear-dashpot damping ratio to the Hertz spring (Tsuji et al. 1992).
@@ -64,7 +66,7 @@ pub fn hertz_normal_force(
     let damping =
         -2.0 * SQRT_FIVE_SIXTHS * props.damping_factor * (stiffness * effective_mass).sqrt();
     let force = (elastic - damping * normal_speed).max(0.0);
-    HertzNormal { force, stiffness, sqrt_radius_overlap }
+    HertzNormal { force, stiffness, sqrt_radius_overlap, damping_coefficient: damping }
 }
 
 #[cfg(test)]

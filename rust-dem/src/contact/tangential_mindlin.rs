@@ -38,11 +38,11 @@
 use nalgebra::Vector3;
 
 use super::material::PairProps;
-use super::normal_hertz::SQRT_FIVE_SIXTHS;
 
 /// Tangential force on this particle, N; updates the spring displacement `spring` (m).
 ///
-/// `sqrt_radius_overlap` = sqrt(R* delta) (m), `normal` the unit contact normal,
+/// `sqrt_radius_overlap` = sqrt(R* delta) (m), `normal_damping` the normal damping coefficient
+/// gamma_n of the same contact (kg/s; gamma_t = gamma_n sqrt(k_t / S_n)), `normal` the unit normal,
 /// `tangential_velocity` the tangential relative velocity (m/s, perpendicular to `normal`),
 /// `normal_force` the (clamped, >= 0) normal force magnitude (N), `dt` the time step (s).
 #[allow(clippy::too_many_arguments)]
@@ -50,7 +50,7 @@ use super::normal_hertz::SQRT_FIVE_SIXTHS;
 pub fn mindlin_tangential_force(
     props: &PairProps,
     sqrt_radius_overlap: f64,
-    effective_mass: f64,
+    normal_damping: f64,
     normal: &Vector3<f64>,
     tangential_velocity: &Vector3<f64>,
     normal_force: f64,
@@ -65,8 +65,7 @@ pub fn mindlin_tangential_force(
         return Vector3::zeros();
     }
     let stiffness = 8.0 * props.effective_shear_modulus * sqrt_radius_overlap;
-    let damping =
-        -2.0 * SQRT_FIVE_SIXTHS * props.damping_factor * (stiffness * effective_mass).sqrt();
+    let damping = normal_damping * props.tangential_damping_scale;
     let trial = -(*spring * stiffness + tangential_velocity * damping);
     let trial_squared = trial.norm_squared();
     if trial_squared <= limit * limit {
@@ -97,6 +96,12 @@ pub fn rotate_into_tangent_plane(history: &mut Vector3<f64>, normal: &Vector3<f6
 mod tests {
     use super::*;
     use crate::contact::material::{Material, PairProps};
+    use crate::contact::normal_hertz::SQRT_FIVE_SIXTHS;
+
+    /// gamma_n for mass 1e-5 kg at sqrt(R* delta) = sqrt_rd.
+    fn normal_damping(p: &PairProps, sqrt_rd: f64) -> f64 {
+        -2.0 * SQRT_FIVE_SIXTHS * p.damping_factor * (2.0 * p.effective_youngs_modulus * sqrt_rd * 1e-5).sqrt()
+    }
 
     fn props(friction: f64, restitution: f64) -> PairProps {
         let m = Material {
@@ -119,11 +124,26 @@ mod tests {
         let n = Vector3::z();
         let v = Vector3::new(1e-3, 0.0, 0.0);
         let mut s = Vector3::zeros();
-        let f = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &v, 10.0, 1e-6, &mut s);
+        let f = mindlin_tangential_force(&p, sqrt_rd, normal_damping(&p, sqrt_rd), &n, &v, 10.0, 1e-6, &mut s);
         let k_t = 8.0 * p.effective_shear_modulus * sqrt_rd;
         assert!((s.x - 1e-9).abs() < 1e-24);
         assert!((f.x + k_t * 1e-9).abs() < 1e-12 * k_t * 1e-9);
         assert_eq!(f.y, 0.0);
+    }
+
+    #[test]
+    fn tangential_damping_follows_the_formula() {
+        // Reference: gamma_t = -2 sqrt(5/6) beta sqrt(k_t m*) (LIGGGHTS tangential history,
+        // Di Renzo & Di Maio 2004), k_t = 8 G* sqrt(R* delta).
+        let p = props(10.0, 0.6);
+        let sqrt_rd = (1e-3f64 * 1e-6).sqrt();
+        let k_t = 8.0 * p.effective_shear_modulus * sqrt_rd;
+        let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * p.damping_factor * (k_t * 1e-5).sqrt();
+        let v = Vector3::new(0.0, 2e-3, 0.0);
+        let mut s = Vector3::zeros();
+        let f = mindlin_tangential_force(&p, sqrt_rd, normal_damping(&p, sqrt_rd), &Vector3::z(), &v, 1e3, 1e-7, &mut s);
+        let expected = -(k_t * 2e-10 + gamma_t * 2e-3);
+        assert!((f.y / expected - 1.0).abs() < 1e-12, "{} vs {expected}", f.y);
     }
 
     #[test]
@@ -138,7 +158,7 @@ mod tests {
         let mut s = Vector3::zeros();
         let mut last = Vector3::zeros();
         for _ in 0..200 {
-            last = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &v, f_n, 1e-6, &mut s);
+            last = mindlin_tangential_force(&p, sqrt_rd, normal_damping(&p, sqrt_rd), &n, &v, f_n, 1e-6, &mut s);
             assert!(last.norm() <= 0.3 * f_n * (1.0 + 1e-14));
         }
         assert!((last.norm() / (0.3 * f_n) - 1.0).abs() < 1e-14);
@@ -148,12 +168,12 @@ mod tests {
         // from the limit, so the force keeps magnitude mu F_n minus the dashpot part.
         let k_t = 8.0 * p.effective_shear_modulus * sqrt_rd;
         let zero = Vector3::zeros();
-        let at_rest = mindlin_tangential_force(&p, sqrt_rd, 1e-5, &n, &zero, f_n, 1e-6, &mut s);
+        let at_rest = mindlin_tangential_force(&p, sqrt_rd, normal_damping(&p, sqrt_rd), &n, &zero, f_n, 1e-6, &mut s);
         assert!((at_rest + s * k_t).norm() < 1e-12 * at_rest.norm());
         assert!(at_rest.norm() <= 0.3 * f_n);
         // Zero friction: no force, spring reset.
         let mut s2 = Vector3::new(1e-6, 0.0, 0.0);
-        let f0 = mindlin_tangential_force(&props(0.0, 0.7), sqrt_rd, 1e-5, &n, &v, f_n, 1e-6, &mut s2);
+        let f0 = mindlin_tangential_force(&props(0.0, 0.7), sqrt_rd, 0.0, &n, &v, f_n, 1e-6, &mut s2);
         assert_eq!(f0, Vector3::zeros());
         assert_eq!(s2, Vector3::zeros());
     }
