@@ -60,12 +60,18 @@ pub fn assemble_exchange(
     Ok(ExchangeFields { ksl, ksl_us })
 }
 
-/// Drag force beta_i (u_i - v_i) (N) on every particle.
-pub fn drag_forces(beta: &[f64], fluid_velocities: &[Vector3<f64>], particle_velocities: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
-    beta.iter()
+/// Drag force beta_i (u_i - v_i) (N) on every particle; the three slices must be equally long.
+pub fn drag_forces(beta: &[f64], fluid_velocities: &[Vector3<f64>], particle_velocities: &[Vector3<f64>]) -> CouplingResult<Vec<Vector3<f64>>> {
+    for (what, got) in [("fluid velocities at particles", fluid_velocities.len()), ("particle velocities", particle_velocities.len())] {
+        if got != beta.len() {
+            return Err(CouplingError::LengthMismatch { what: what.to_string(), got, expected: beta.len() });
+        }
+    }
+    Ok(beta
+        .iter()
         .zip(fluid_velocities.iter().zip(particle_velocities))
         .map(|(b, (u, v))| *b * (u - v))
-        .collect()
+        .collect())
 }
 
 /// Both sides of the drag momentum balance.
@@ -87,12 +93,10 @@ pub fn momentum_balance(
     fluid_velocity: &[Vector3<f64>],
     particle_drag_forces: &[Vector3<f64>],
 ) -> CouplingResult<MomentumBalance> {
-    if fluid_velocity.len() != mesh.n_cells() || exchange.ksl.len() != mesh.n_cells() {
-        return Err(CouplingError::LengthMismatch {
-            what: "fluid velocity / exchange fields".to_string(),
-            got: fluid_velocity.len().min(exchange.ksl.len()),
-            expected: mesh.n_cells(),
-        });
+    for (what, got) in [("fluid velocity", fluid_velocity.len()), ("Ksl", exchange.ksl.len()), ("KslUs", exchange.ksl_us.len())] {
+        if got != mesh.n_cells() {
+            return Err(CouplingError::LengthMismatch { what: what.to_string(), got, expected: mesh.n_cells() });
+        }
     }
     let force_on_particles: Vector3<f64> = particle_drag_forces.iter().sum();
     let scale: f64 = particle_drag_forces.iter().map(|force| force.norm()).sum();
@@ -120,6 +124,13 @@ pub fn balanced_fluid_velocity(
     fluid_velocity: &[Vector3<f64>],
     smoothing: Option<&SmoothingOperator>,
 ) -> CouplingResult<Vec<Vector3<f64>>> {
+    if let Some((_, cell, _)) = weights.entries().find(|(_, cell, _)| *cell >= fluid_velocity.len()) {
+        return Err(CouplingError::LengthMismatch {
+            what: "fluid velocity per cell".to_string(),
+            got: fluid_velocity.len(),
+            expected: cell + 1,
+        });
+    }
     let smoothed;
     let cell_velocity = match smoothing {
         Some(operator) => {
@@ -194,7 +205,7 @@ mod tests {
         let c = case();
         let exchange = assemble_exchange(&c.mesh, &c.mapping.weights, &c.beta, &c.velocities).expect("assemble");
         let u = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, None).expect("u");
-        let forces = drag_forces(&c.beta, &u, &c.velocities);
+        let forces = drag_forces(&c.beta, &u, &c.velocities).expect("forces");
         let balance = momentum_balance(&c.mesh, &exchange, &c.fluid, &forces).expect("balance");
         println!("no smoothing: relative mismatch {:.2e}", balance.relative_mismatch);
         assert!(balance.relative_mismatch < 1e-12, "mismatch {:e}", balance.relative_mismatch);
@@ -208,18 +219,18 @@ mod tests {
         let exchange = assemble_exchange(&c.mesh, &c.mapping.weights, &c.beta, &c.velocities).expect("assemble");
         let smoothed = smooth_exchange(&operator, &exchange).expect("smooth");
         let u = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, Some(&operator)).expect("u");
-        let forces = drag_forces(&c.beta, &u, &c.velocities);
+        let forces = drag_forces(&c.beta, &u, &c.velocities).expect("forces");
         let balance = momentum_balance(&c.mesh, &smoothed, &c.fluid, &forces).expect("balance");
         println!("smoothing: relative mismatch {:.2e}", balance.relative_mismatch);
         assert!(balance.relative_mismatch < 1e-10, "mismatch {:e}", balance.relative_mismatch);
         // With the unsmoothed velocity the balance is off, and the check shows it.
         let u_plain = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, None).expect("u");
-        let off = momentum_balance(&c.mesh, &smoothed, &c.fluid, &drag_forces(&c.beta, &u_plain, &c.velocities)).expect("balance");
+        let off = momentum_balance(&c.mesh, &smoothed, &c.fluid, &drag_forces(&c.beta, &u_plain, &c.velocities).expect("forces")).expect("balance");
         println!("smoothed fields, unsmoothed velocity: relative mismatch {:.2e}", off.relative_mismatch);
         assert!(off.relative_mismatch > 1e-6, "mismatch {:e}", off.relative_mismatch);
         // Inverse-distance interpolation does not balance either.
         let u_idw = interpolate(InterpolationScheme::InverseDistance, &c.mesh, &c.mapping.weights, &c.mapping.centre_cells, &c.positions, &c.fluid, Vector3::zeros()).expect("i");
-        let idw = momentum_balance(&c.mesh, &exchange, &c.fluid, &drag_forces(&c.beta, &u_idw, &c.velocities)).expect("balance");
+        let idw = momentum_balance(&c.mesh, &exchange, &c.fluid, &drag_forces(&c.beta, &u_idw, &c.velocities).expect("forces")).expect("balance");
         assert!(idw.relative_mismatch > 1e-6);
     }
 }
