@@ -5,6 +5,7 @@
 mod coupling_error;
 pub mod drag;
 mod exchange;
+mod flat_arrays;
 pub mod fluid_forces;
 mod interpolate;
 mod locate;
@@ -18,6 +19,7 @@ pub use coupling_error::{CouplingError, CouplingResult};
 pub use exchange::{
     assemble_exchange, balanced_fluid_velocity, drag_forces, momentum_balance, smooth_exchange, ExchangeFields, MomentumBalance,
 };
+pub use flat_arrays::{vectors_from_flat, vectors_into_flat};
 pub use interpolate::{interpolate, InterpolationScheme};
 pub use locate::CellLocator;
 pub use mesh_coupling::{CouplingSettings, MappedParticles, MeshCoupling};
