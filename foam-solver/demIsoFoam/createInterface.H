@@ -53,5 +53,19 @@ if (twoPhase)
     else
     {
         alphaPhi10 = phi*fvc::interpolate(alpha1);
+
+        Info<< "MULES settings (solvers/" << alpha1.name() << "):"
+            << " nAlphaCorr " << alphaDict.get<label>("nAlphaCorr")
+            << ", nAlphaSubCycles " << alphaDict.get<label>("nAlphaSubCycles")
+            << ", cAlpha " << mixturePtr->cAlpha()
+            << ", MULESCorr "
+            << Switch(alphaDict.lookupOrDefault("MULESCorr", false))
+            << ", nLimiterIter "
+            << alphaDict.lookupOrDefault<label>("nLimiterIter", 3)
+            << ", alphaApplyPrevCorr "
+            << Switch(alphaDict.lookupOrDefault("alphaApplyPrevCorr", false))
+            << ", icAlpha " << alphaDict.lookupOrDefault<scalar>("icAlpha", 0)
+            << ", scAlpha " << alphaDict.lookupOrDefault<scalar>("scAlpha", 0)
+            << nl << endl;
     }
 }

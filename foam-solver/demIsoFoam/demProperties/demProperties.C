@@ -132,7 +132,8 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
     voidFractionMin_(0.3),
     smoothingType_("none"),
     smoothingLength_(0),
-    demTimeStepFraction_(0.2)
+    demTimeStepFraction_(0.2),
+    hasParticles_(false)
 {
     IOobject io
     (
@@ -255,6 +256,8 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
         }
     }
 
+    hasParticles_ = dict.found("particles", keyType::LITERAL);
+
     demTimeStepFraction_ = readBounded
     (
         dict,
@@ -279,7 +282,10 @@ void Foam::demProperties::print(Ostream& os) const
         << "    voidFractionMin      " << voidFractionMin_ << nl
         << "    smoothing            { type " << smoothingType_
         << "; length " << smoothingLength_ << "; }" << nl
-        << "    demTimeStepFraction  " << demTimeStepFraction_ << nl;
+        << "    demTimeStepFraction  " << demTimeStepFraction_ << nl
+        << "    particles            "
+        << (hasParticles_ ? "section present, not read yet (issue 4)" : "none")
+        << nl;
 }
 
 

@@ -86,6 +86,9 @@ class demProperties
         scalar smoothingLength_;
         scalar demTimeStepFraction_;
 
+        //- True when the file has a particles section (read from issue 4)
+        bool hasParticles_;
+
 
     // Private Member Functions
 

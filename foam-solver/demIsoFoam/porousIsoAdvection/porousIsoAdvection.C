@@ -17,6 +17,7 @@ License
 #include "upwind.H"
 #include "processorPolyPatch.H"
 #include "emptyPolyPatch.H"
+#include "Switch.H"
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
@@ -74,6 +75,13 @@ Foam::porousIsoAdvection::porousIsoAdvection
                 << exit(FatalIOError);
         }
     }
+
+    Info<< "isoAdvector settings (solvers/" << alpha1.name() << "):"
+        << " isoFaceTol " << isoFaceTol_
+        << ", surfCellTol " << surfCellTol_
+        << ", nAlphaBounds " << nAlphaBounds_
+        << ", snapTol " << snapTol_
+        << ", clip " << Switch(clip_) << nl << endl;
 
     if (Pstream::parRun())
     {
