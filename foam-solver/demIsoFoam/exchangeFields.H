@@ -26,4 +26,12 @@ if (demSettings.coupled())
     }
 
     voidfractionf = fvc::interpolate(voidfraction);
+
+    // Not done yet (issue 4, moving particles): the alpha step below
+    // advects with the phi of the previous pressure solution, which
+    // satisfied the previous d(eps)/dt, not this step's. sum(eps alpha V)
+    // stays exact (isoAdvector before clipping, MULES), but alpha can leave
+    // [0, 1] by about the change of eps in one step. The fix is a projection
+    // of phi onto d(eps)/dt + div(phi) = 0 here (CorrectPhi with
+    // divU = -ddt(voidfraction)) or more outer correctors.
 }
