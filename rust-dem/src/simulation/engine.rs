@@ -86,7 +86,8 @@ impl Simulation {
     pub fn new(settings: DemSettings, particles: &[InitialParticle], walls: Walls) -> DemResult<Self> {
         let model = ContactModel::from_names(&settings.normal_model, &settings.tangential_model, &settings.rolling_model)?
             .with_rolling_damping_ratio(settings.rolling_damping_ratio)?;
-        let table = PairTable::new(&settings.materials)?;
+        let damping = crate::contact::RestitutionDamping::from_name(&settings.restitution_damping)?;
+        let table = PairTable::with_damping(&settings.materials, damping)?;
         walls.validate_materials(settings.materials.len())?;
         check_settings(&settings)?;
         let mut store = ParticleStore::default();

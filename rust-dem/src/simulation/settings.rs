@@ -19,6 +19,7 @@ use crate::integrate::time_step::TimeStepSettings;
 /// | tangential_model           | `mindlin` or `none`                                 | `mindlin`        |
 /// | rolling_model              | `none`, `constantTorque` or `epsd`                  | `none`           |
 /// | rolling_damping_ratio      | EPSD damping ratio, in [0, 1]                       | 0.3              |
+/// | restitution_damping        | `calibrated` or `tsuji` (LIGGGHTS' beta)            | `calibrated`     |
 /// | materials                  | particle and wall materials (index = material id)   | (required)       |
 /// | initial_overlap_tolerance  | largest allowed initial overlap / smaller diameter  | 1e-3             |
 /// | blow_up_overlap            | overlap / diameter that stops the run               | 0.1              |
@@ -40,6 +41,9 @@ pub struct DemSettings {
     pub rolling_model: String,
     /// EPSD rolling damping ratio, in [0, 1] (default 0.3).
     pub rolling_damping_ratio: f64,
+    /// Restitution damping: `calibrated` (beta that makes the clamped Hertz contact realise e) or
+    /// `tsuji` (beta = ln e / sqrt(ln^2 e + pi^2), as LIGGGHTS) (default `calibrated`).
+    pub restitution_damping: String,
     /// Materials; particles and walls refer to them by index.
     pub materials: Vec<Material>,
     /// Largest initial overlap allowed, as a fraction of the smaller diameter of the pair (or of
@@ -59,6 +63,7 @@ impl Default for DemSettings {
             tangential_model: "mindlin".into(),
             rolling_model: "none".into(),
             rolling_damping_ratio: 0.3,
+            restitution_damping: "calibrated".into(),
             materials: Vec::new(),
             initial_overlap_tolerance: 1e-3,
             blow_up_overlap: 0.1,
