@@ -10,7 +10,8 @@
 #   bench/dense-bed.sh [--steps N] [--mpi2]
 #
 # The machine may be shared: the CPU time of each run is printed too (user + system of the whole
-# process for LIGGGHTS, of the step loop for rust-dem).
+# process for LIGGGHTS, of the step loop for rust-dem). rust-dem runs with the restitution damping
+# of LIGGGHTS' hertz model (`tsuji`), see rust-dem/examples/dense_bed.rs.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 steps=4000
@@ -72,7 +73,7 @@ def rust(name):
         else:
             values[parts[0]] = parts[1:]
     return dict(loop=float(values["loop_time"][0]), atoms=int(values["particles"][0]), steps=int(values["steps"][0]),
-                threads=int(values["threads"][0]), ke=ke, cpu=float(values.get("loop_cpu_time", ["nan"])[0]),
+                threads=int(values["threads"][0]), ke=ke, damping=values.get("restitution_damping", ["?"])[0], cpu=float(values.get("loop_cpu_time", ["nan"])[0]),
                 memory=float(values["memory_bytes_per_particle"][0]),
                 rss=float(values.get("peak_resident_bytes_per_particle", ["nan"])[0]))
 
@@ -83,7 +84,7 @@ runs += [("rust-dem, 1 thread", rust("rust1")), ("rust-dem, 2 threads", rust("ru
 ref = runs[0][1]
 rust1 = [r for n, r in runs if n == "rust-dem, 1 thread"][0]
 print()
-print(f"dense bed: {ref['atoms']} particles, {steps} steps of 5e-6 s")
+print(f"dense bed: {ref['atoms']} particles, {steps} steps of 5e-6 s; rust-dem restitution damping: {runs[-1][1]['damping']}")
 print(f"{'run':26s} {'loop s':>8s} {'cpu s':>8s} {'Mparticle-steps/s':>18s} {'vs LIGGGHTS 1':>14s} {'vs rust 1 thr':>14s}")
 for name, r in runs:
     rate = r["atoms"] * r["steps"] / r["loop"]

@@ -11,6 +11,11 @@
 //!
 //!     cargo run --release --example dense_bed -- [--steps 4000] [--nx 59] [--ny 11] [--nz 48]
 //!                                                 [--report 2000] [--on-floor]
+//!                                                 [--damping tsuji|calibrated]
+//!
+//! `--damping` picks the restitution damping (default `tsuji`: beta = ln e / sqrt(ln^2 e + pi^2),
+//! the one LIGGGHTS' `model hertz` uses, for a like-for-like comparison; rust-dem's own default is
+//! `calibrated`).
 //!
 //! `--on-floor` puts the lowest layer on the floor (centres at z = 1.25 mm + k * 2.5 mm) instead of
 //! 1.25 mm above it, so every contact carries load from the first step (the scaling benchmark).
@@ -68,6 +73,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let nz = argument(&args, "--nz", 48)? as usize;
     let report = argument(&args, "--report", 2000)?.max(1);
     let on_floor = args.iter().any(|a| a == "--on-floor");
+    let damping = match args.iter().position(|a| a == "--damping") {
+        None => "tsuji".to_string(),
+        Some(i) => args.get(i + 1).cloned().ok_or("--damping needs tsuji or calibrated")?,
+    };
     if (nz as f64 + 1.0) * SPACING > HEIGHT {
         return Err(format!("--nz {nz} does not fit below the lid at {HEIGHT} m").into());
     }
@@ -85,6 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         time_step: TimeStepSettings { fixed_time_step: Some(5.0e-6), ..Default::default() },
         skin: Some(0.0005),
         materials: vec![glass],
+        restitution_damping: damping.clone(),
         ..Default::default()
     };
 
@@ -129,6 +139,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("box {lx} {ly} {HEIGHT}");
     println!("threads {threads}");
     println!("steps {steps}");
+    println!("restitution_damping {damping}");
     println!("time_step {:e}", simulation.time_step());
 
     let cpu_start = process_cpu_seconds();
