@@ -1,9 +1,15 @@
 //! The DEM step loop: [`Simulation`] owns the particles, walls, contact law and neighbour lists
 //! and advances them with velocity Verlet.
 //!
-//! One step: half kick, drift (walls move too), neighbour rebuild if some particle moved more
-//! than half the skin, contact forces (particle pairs over the half list with exact Newton's
-//! third law, then walls), half kick, stability checks. Forces are summed in an order fixed by the
+//! One step: half kick and drift in one pass (walls move too), neighbour rebuild if some particle
+//! or wall moved more than half the skin, contact forces (particle pairs over the half list with
+//! exact Newton's third law, then walls) in two phases of chunk tasks, the final half kick of each
+//! chunk inside the second phase as soon as its forces are complete, stability checks.
+//!
+//! Parallel force pass without atomics: phase 0 runs the even chunks, phase 1 the odd ones; a
+//! task owns (as disjoint `&mut` slices, so the compiler checks it) the force, torque and
+//! velocity entries of its chunk and the next one, which hold every partner of its pairs (see
+//! [`crate::neighbour`]). The split depends only on the particles, never on the thread count. Forces are summed in an order fixed by the
 //! storage order and the chunking, which depends only on the particles, so a run gives the same
 //! bits with any number of threads and from run to run.
 
@@ -20,7 +26,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{half_kick, kick_drift, use_threads};
+use crate::integrate::{kick_drift, use_threads};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -65,7 +71,11 @@ pub struct StageTimes {
 /// One task of a force phase: a chunk and the mutable data it may write.
 struct ChunkTask<'a> {
     chunk: usize,
+    /// Only the final half kick of chunk 0 (which no phase-1 task covers).
+    kick_only: bool,
     base: usize,
+    velocity: &'a mut [Vector3<f64>],
+    angular_velocity: &'a mut [Vector3<f64>],
     force: &'a mut [Vector3<f64>],
     torque: &'a mut [Vector3<f64>],
     tangential: &'a mut [Vector3<f64>],
@@ -156,7 +166,7 @@ impl Simulation {
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
-        simulation.compute_forces();
+        simulation.compute_forces(None);
         simulation.store.shrink_to_fit();
         Ok(simulation)
     }
@@ -232,11 +242,9 @@ impl Simulation {
             self.stage_times.neighbour_search += (now - clock2).as_secs_f64();
             clock2 = now;
         }
-        self.compute_forces();
-        let clock3 = std::time::Instant::now();
-        self.stage_times.forces += (clock3 - clock2).as_secs_f64();
-        let finite = half_kick(&mut self.store, half_dt, gravity);
-        self.stage_times.integration += clock3.elapsed().as_secs_f64();
+        // The final half kick runs inside the force pass, chunk by chunk as forces complete.
+        let finite = self.compute_forces(Some((half_dt, gravity)));
+        self.stage_times.forces += clock2.elapsed().as_secs_f64();
         if !finite {
             return Err(self.non_finite_error());
         }
@@ -314,8 +322,10 @@ impl Simulation {
         self.neighbours.release_scratch();
     }
 
-    /// Evaluates all contact forces and torques (plus the external ones) at the current state.
-    fn compute_forces(&mut self) {
+    /// Evaluates all contact forces and torques (plus the external ones) at the current state
+    /// and, with `kick = Some((half_dt, gravity))`, applies the final half kick of the step to each
+    /// chunk as soon as its forces are complete. Returns false if a kicked velocity is not finite.
+    fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>) -> bool {
         let ParticleStore {
             position,
             velocity,
@@ -332,10 +342,9 @@ impl Simulation {
             ..
         } = &mut self.store;
         let (external_force, external_torque) = (&external_force[..], &external_torque[..]);
+        let (mass_all, inertia_all) = (&mass[..], &inertia[..]);
         let particles = ParticleView {
             position,
-            velocity,
-            angular_velocity,
             radius,
             mass,
             inertia,
@@ -363,17 +372,48 @@ impl Simulation {
         let chunks = chunk_start.len() - 1;
         let offsets = &neighbours.offsets;
         let mut record = OverlapRecord::default();
+        let mut finite = true;
+        let mut unused_wall_history = Vec::new();
         for phase in 0..2 {
             // Split the mutable arrays into the pieces each task of this phase may write.
-            let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 1);
+            let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 2);
             let mut force_rest: &mut [Vector3<f64>] = force;
             let mut torque_rest: &mut [Vector3<f64>] = torque;
+            let mut velocity_rest: &mut [Vector3<f64>] = velocity;
+            let mut angular_rest: &mut [Vector3<f64>] = angular_velocity;
+            if phase == 1 {
+                // Chunk 0 is complete after phase 0; give it its own kick-only task.
+                let end = chunk_start[1] as usize;
+                let (f, rest) = std::mem::take(&mut force_rest).split_at_mut(end);
+                force_rest = rest;
+                let (t, rest) = std::mem::take(&mut torque_rest).split_at_mut(end);
+                torque_rest = rest;
+                let (v, rest) = std::mem::take(&mut velocity_rest).split_at_mut(end);
+                velocity_rest = rest;
+                let (w, rest) = std::mem::take(&mut angular_rest).split_at_mut(end);
+                angular_rest = rest;
+                tasks.push(ChunkTask {
+                    chunk: 0,
+                    kick_only: true,
+                    base: 0,
+                    velocity: v,
+                    angular_velocity: w,
+                    force: f,
+                    torque: t,
+                    tangential: &mut [],
+                    rolling: &mut [],
+                    wall_old: &[],
+                    wall_new: &mut unused_wall_history,
+                    external_force: &[],
+                    external_torque: &[],
+                });
+            }
             let mut tangential_rest: &mut [Vector3<f64>] = &mut neighbours.tangential;
             let mut rolling_rest: &mut [Vector3<f64>] = &mut neighbours.rolling;
             let keep_rolling = !rolling_rest.is_empty();
-            let mut consumed = 0usize;
+            let mut consumed = if phase == 1 { chunk_start[1] as usize } else { 0 };
             let mut consumed_pairs = 0usize;
-            let mut wall_new_iter = self.wall_history_next.iter_mut().enumerate();
+            let mut wall_new_iter = self.wall_history_next.iter_mut().enumerate().skip(phase);
             for chunk in (phase..chunks).step_by(2) {
                 let start = chunk_start[chunk] as usize;
                 let end = chunk_start[(chunk + 2).min(chunks)] as usize;
@@ -383,6 +423,12 @@ impl Simulation {
                 let (_, rest) = std::mem::take(&mut torque_rest).split_at_mut(start - consumed);
                 let (t, rest) = rest.split_at_mut(end - start);
                 torque_rest = rest;
+                let (_, rest) = std::mem::take(&mut velocity_rest).split_at_mut(start - consumed);
+                let (v, rest) = rest.split_at_mut(end - start);
+                velocity_rest = rest;
+                let (_, rest) = std::mem::take(&mut angular_rest).split_at_mut(start - consumed);
+                let (w, rest) = rest.split_at_mut(end - start);
+                angular_rest = rest;
                 consumed = end;
                 let pair_start = offsets[start] as usize;
                 let pair_end = offsets[chunk_start[chunk + 1] as usize] as usize;
@@ -407,7 +453,10 @@ impl Simulation {
                 };
                 tasks.push(ChunkTask {
                     chunk,
+                    kick_only: false,
                     base: start,
+                    velocity: v,
+                    angular_velocity: w,
                     force: f,
                     torque: t,
                     tangential: tg,
@@ -418,30 +467,70 @@ impl Simulation {
                     external_torque: if phase == 0 && !external_torque.is_empty() { &external_torque[start..end] } else { &[] },
                 });
             }
-            let run = |task: ChunkTask| -> OverlapRecord {
-                if phase == 0 {
-                    reset_forces(task.force, task.external_force);
-                    reset_forces(task.torque, task.external_torque);
+            let run = |task: ChunkTask| -> (OverlapRecord, bool) {
+                let mut result = OverlapRecord::default();
+                if !task.kick_only {
+                    if phase == 0 {
+                        reset_forces(task.force, task.external_force);
+                        reset_forces(task.torque, task.external_torque);
+                    }
+                    let owners = chunk_start[task.chunk] as usize..chunk_start[task.chunk + 1] as usize;
+                    let pairs = pair_pass.run(
+                        owners.clone(),
+                        task.base,
+                        task.velocity,
+                        task.angular_velocity,
+                        task.force,
+                        task.torque,
+                        task.tangential,
+                        task.rolling,
+                    );
+                    let walls = wall_pass.run(
+                        owners,
+                        task.base,
+                        task.velocity,
+                        task.angular_velocity,
+                        task.force,
+                        task.torque,
+                        task.wall_old,
+                        task.wall_new,
+                    );
+                    result = pairs.max(walls);
                 }
-                let owners = chunk_start[task.chunk] as usize..chunk_start[task.chunk + 1] as usize;
-                let pairs = pair_pass.run(owners.clone(), task.base, task.force, task.torque, task.tangential, task.rolling);
-                let walls = wall_pass.run(owners, task.base, task.force, task.torque, task.wall_old, task.wall_new);
-                pairs.max(walls)
+                let mut finite = true;
+                if let (1, Some((half_dt, gravity))) = (phase, kick) {
+                    let range = task.base..task.base + task.force.len();
+                    finite = kick_range(
+                        task.velocity,
+                        task.angular_velocity,
+                        task.force,
+                        task.torque,
+                        &mass_all[range.clone()],
+                        &inertia_all[range],
+                        half_dt,
+                        gravity,
+                    );
+                }
+                (result, finite)
             };
             #[cfg(feature = "parallel")]
             if use_threads() {
-                let results: Vec<OverlapRecord> = tasks.into_par_iter().map(run).collect();
-                for r in results {
+                let results: Vec<(OverlapRecord, bool)> = tasks.into_par_iter().map(run).collect();
+                for (r, f) in results {
                     record = record.max(r);
+                    finite &= f;
                 }
                 continue;
             }
             for task in tasks {
-                record = record.max(run(task));
+                let (r, f) = run(task);
+                record = record.max(r);
+                finite &= f;
             }
         }
         std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);
         self.last_overlap = record;
+        finite
     }
 
     fn overlap_error(&self) -> DemError {
@@ -537,6 +626,31 @@ impl Simulation {
             },
         }
     }
+}
+
+/// Velocity Verlet half kick of one range: v += half_dt (F/m + g), w += half_dt T/I. Returns
+/// false if a new value is not finite. Same arithmetic as [`crate::integrate::half_kick`].
+#[allow(clippy::too_many_arguments)]
+fn kick_range(
+    velocity: &mut [Vector3<f64>],
+    angular_velocity: &mut [Vector3<f64>],
+    force: &[Vector3<f64>],
+    torque: &[Vector3<f64>],
+    mass: &[f64],
+    inertia: &[f64],
+    half_dt: f64,
+    gravity: Vector3<f64>,
+) -> bool {
+    let dv = gravity * half_dt;
+    let mut sum = 0.0;
+    for k in 0..velocity.len() {
+        let v = velocity[k] + force[k] * (half_dt / mass[k]) + dv;
+        let w = angular_velocity[k] + torque[k] * (half_dt / inertia[k]);
+        velocity[k] = v;
+        angular_velocity[k] = w;
+        sum += v.x + v.y + v.z + w.x + w.y + w.z;
+    }
+    sum.is_finite()
 }
 
 /// Sets `values` to `external` (if it is non-empty) or zero.

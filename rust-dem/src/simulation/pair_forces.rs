@@ -11,15 +11,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::{ContactGeometry, ContactHistory, ContactModel, PairTable, RollingModel};
 
-/// Read-only views of the particle arrays the force passes need.
+/// Read-only views of the particle arrays the force passes need (the velocities are passed to
+/// each task separately, as slices of the range the task owns).
 #[derive(Clone, Copy)]
 pub struct ParticleView<'a> {
     /// Centre positions, m.
     pub position: &'a [Vector3<f64>],
-    /// Velocities, m/s.
-    pub velocity: &'a [Vector3<f64>],
-    /// Angular velocities, rad/s.
-    pub angular_velocity: &'a [Vector3<f64>],
     /// Radii, m.
     pub radius: &'a [f64],
     /// Masses, kg.
@@ -81,13 +78,16 @@ pub struct PairPass<'a> {
 
 impl PairPass<'_> {
     /// Accumulates the contact forces of the pairs owned by `owners` into `force` / `torque`,
-    /// whose entry 0 is particle `base`; `tangential` / `rolling` hold the history of exactly these
-    /// pairs (`rolling` may be empty when no rolling history is kept). Returns the largest overlap.
+    /// whose entry 0 is particle `base` (as for `velocity` / `angular_velocity`, which must cover
+    /// every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
+    /// may be empty when no rolling history is kept). Returns the largest overlap.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
@@ -100,8 +100,8 @@ impl PairPass<'_> {
         let mut record = OverlapRecord::default();
         for i in owners {
             let xi = s.position[i];
-            let vi = s.velocity[i];
-            let wi = s.angular_velocity[i];
+            let vi = velocity[i - base];
+            let wi = angular_velocity[i - base];
             let ri = s.radius[i];
             let mi = s.mass[i];
             let idi = s.id[i];
@@ -127,8 +127,8 @@ impl PairPass<'_> {
                 let n = d * (1.0 / distance);
                 let overlap = reach - distance;
                 let mj = s.mass[j];
-                let wj = s.angular_velocity[j];
-                let relative_velocity = vi - s.velocity[j] - (wi * ri + wj * rj).cross(&n);
+                let wj = angular_velocity[j - base];
+                let relative_velocity = vi - velocity[j - base] - (wi * ri + wj * rj).cross(&n);
                 // History is stored from the lower-id side; convert to i's side and back.
                 let sign = if idi < s.id[j] { 1.0 } else { -1.0 };
                 let mut history = ContactHistory {

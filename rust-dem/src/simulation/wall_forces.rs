@@ -85,12 +85,16 @@ pub struct WallPass<'a> {
 
 impl WallPass<'_> {
     /// Adds the wall forces of particles `owners` to `force` / `torque` (entry 0 = particle
-    /// `base`), reading the history from `old` and writing the surviving history to `new`
-    /// (both sorted by particle). Returns the largest wall overlap.
+    /// `base`, as for `velocity` / `angular_velocity`), reading the history from `old` and
+    /// writing the surviving history to `new` (both sorted by particle). Returns the largest
+    /// wall overlap.
+    #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         old: &[WallHistoryEntry],
@@ -128,8 +132,8 @@ impl WallPass<'_> {
                     .map(|e| e.history)
                     .unwrap_or_default();
                 let n = contact.normal;
-                let vi = p.velocity[i];
-                let wi = p.angular_velocity[i];
+                let vi = velocity[i - base];
+                let wi = angular_velocity[i - base];
                 let mi = p.mass[i];
                 let geometry = ContactGeometry {
                     normal: n,
