@@ -37,7 +37,7 @@ CASE = os.path.join(ROOT, "tests", "cases", "snappySphere")
 
 N_POINTS = 100000
 SEED = 12345
-LAMBDA = 0.15  # m: six cells of the background mesh, as in a coupled run with d_p = 5 cm
+LAMBDA = 0.15  # m: 1.5 background cells, 6 cells at the sphere; lambda = 3 d_p for d_p = 5 cm
 
 SMOOTHING_TOLERANCE = 1e-8  # issue 4: "matches fvm::laplacian ... to 1e-8"
 CONSERVATION_TOLERANCE = 1e-12  # issue 4: "conserves the integral ... to 1e-12"
