@@ -11,8 +11,10 @@ installed OpenFOAM v1912 tutorials, it runs
 
 with the same settings for both solvers of a pair (demIsoFoam reads `interfaceMethod` from the
 alpha.water solver dictionary; OpenFOAM's solvers ignore that entry). Each run is repeated, the
-order alternating, and the fastest wall time of each is kept (the machine may be shared). It
-prints the wall times, the time-step counts and the ratios:
+order alternating, and the fastest of each is kept. It prints the wall and CPU times (user + system
+of the solver process), the time-step counts and the ratios of CPU times: the solvers are serial,
+and on a shared machine the wall time measures the other load more than the solver, while the CPU
+time does not (much):
 
   demIsoFoam / interIsoFoam   cost of the void-fraction terms with isoAdvector (target <= 1.10)
   demIsoFoam / interFoam      the same with MULES
@@ -22,6 +24,7 @@ prints the wall times, the time-step counts and the ratios:
 import argparse
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -112,19 +115,22 @@ def clear_results(case):
 def timed_run(solver, case, label):
     clear_results(case)
     log = f"log.{label}"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     run_quietly([solver], case, log)
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     with open(os.path.join(case, log)) as file:
         steps = sum(1 for line in file if line.startswith("Time = "))
-    return wall, steps
+    return cpu, wall, steps
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--end-time", type=float, default=0.2,
                         help="simulated time per run in s (default 0.2; the tutorials run to 1)")
-    parser.add_argument("--repeat", type=int, default=2, help="runs of each solver (default 2)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each solver (default 3)")
     parser.add_argument("--keep", action="store_true", help="keep the run directories")
     args = parser.parse_args()
 
@@ -163,11 +169,14 @@ def main():
     for repeat in range(args.repeat):
         order = runs if repeat % 2 == 0 else list(reversed(runs))
         for case, solver in order:
-            wall, steps = timed_run(solver, cases[case], solver)
-            print(f"  run {repeat + 1}: {case:9s} {solver:13s} {steps:5d} steps {wall:8.2f} s", flush=True)
+            cpu, wall, steps = timed_run(solver, cases[case], solver)
+            print(f"  run {repeat + 1}: {case:9s} {solver:13s} {steps:5d} steps "
+                  f"cpu {cpu:7.2f} s  wall {wall:7.2f} s", flush=True)
             previous = best.get((case, solver))
-            if previous is None or wall < previous[0]:
-                best[(case, solver)] = (wall, steps)
+            if previous is None:
+                best[(case, solver)] = (cpu, wall, steps)
+            else:
+                best[(case, solver)] = (min(cpu, previous[0]), min(wall, previous[1]), steps)
 
     descriptions = {
         "iso": "interIsoFoam/damBreak, isoAdvector",
@@ -175,15 +184,15 @@ def main():
         "mules": "interFoam/laminar/damBreak, MULES",
     }
     print(f"\ndamBreak benchmark, end time {args.end_time} s, fastest of {args.repeat} runs each:")
-    print(f"  {'case':38s} {'solver':13s} {'steps':>6s} {'wall [s]':>9s}")
+    print(f"  {'case':38s} {'solver':13s} {'steps':>6s} {'cpu [s]':>8s} {'wall [s]':>9s}")
     for case, solver in runs:
-        wall, steps = best[(case, solver)]
-        print(f"  {descriptions[case]:38s} {solver:13s} {steps:6d} {wall:9.2f}")
+        cpu, wall, steps = best[(case, solver)]
+        print(f"  {descriptions[case]:38s} {solver:13s} {steps:6d} {cpu:8.2f} {wall:9.2f}")
 
     def ratio(first, second):
         return best[first][0] / best[second][0]
 
-    print("\nratios (wall time):")
+    print(f"\nratios (CPU time; load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores):")
     print(f"  demIsoFoam / interIsoFoam, isoAdvector, eps = 1:   "
           f"{ratio(('iso', 'demIsoFoam'), ('iso', 'interIsoFoam')):.3f}  (target <= 1.10)")
     print(f"  demIsoFoam / interFoam, MULES (interFoam tutorial): "

@@ -1,7 +1,7 @@
 #!/bin/bash
 # damBreak benchmark: demIsoFoam (voidfraction = 1) against interIsoFoam and interFoam, and MULES
 # against isoAdvector, in one invocation (details: bench/damBreak.py). Needs a built solver
-# (./Allrun --build-only). Options: --end-time T (s, default 0.2), --repeat N (default 2), --keep.
+# (./Allrun --build-only). Options: --end-time T (s, default 0.2), --repeat N (default 3), --keep.
 set -euo pipefail
 here=$(cd "${0%/*}" && pwd -P)
 [ -f "$here/../build/env.sh" ] || { echo "bench/damBreak.sh: run ./Allrun --build-only first" 1>&2; exit 1; }
