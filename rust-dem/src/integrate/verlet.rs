@@ -50,17 +50,17 @@ pub fn half_kick(store: &mut ParticleStore, half_dt: f64, gravity: Vector3<f64>)
     let dv = gravity * half_dt;
     let kick = |chunk: usize, v: &mut [Vector3<f64>], w: &mut [Vector3<f64>]| -> bool {
         let base = chunk * CHUNK;
-        let mut sum = 0.0;
+        let mut finite = true;
         for k in 0..v.len() {
             let i = base + k;
             let vi = v[k] + force[i] * (half_dt / mass[i]) + dv;
             let wi = w[k] + torque[i] * (half_dt / inertia[i]);
             v[k] = vi;
             w[k] = wi;
-            sum += vi.x + vi.y + vi.z + wi.x + wi.y + wi.z;
+            // A sum is finite only if every term is (an overflow to infinity also counts).
+            finite &= ((vi.x + vi.y) + (vi.z + wi.x) + (wi.y + wi.z)).is_finite();
         }
-        // A sum is finite only if every term is (an overflow to infinity also counts).
-        sum.is_finite()
+        finite
     };
     #[cfg(feature = "parallel")]
     if use_threads() {
@@ -95,7 +95,7 @@ pub fn kick_drift(
     let chunk_step = |chunk: usize, x: &mut [Vector3<f64>], v: &mut [Vector3<f64>], w: &mut [Vector3<f64>]| -> DriftReport {
         let base = chunk * CHUNK;
         let mut max_d2 = 0.0f64;
-        let mut sum = 0.0;
+        let mut finite = true;
         for k in 0..x.len() {
             let i = base + k;
             let vi = v[k] + force[i] * (half_dt / mass[i]) + dv;
@@ -107,10 +107,10 @@ pub fn kick_drift(
             let r = reference[i];
             let d = Vector3::new(xi.x - r[0] as f64, xi.y - r[1] as f64, xi.z - r[2] as f64);
             let d2 = d.norm_squared();
-            sum += d2 + wi.x + wi.y + wi.z;
+            finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
             max_d2 = max_d2.max(d2);
         }
-        DriftReport { max_displacement_squared: max_d2, all_finite: sum.is_finite() }
+        DriftReport { max_displacement_squared: max_d2, all_finite: finite }
     };
     let combine = |a: DriftReport, b: DriftReport| DriftReport {
         max_displacement_squared: a.max_displacement_squared.max(b.max_displacement_squared),

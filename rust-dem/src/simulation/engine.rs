@@ -642,15 +642,17 @@ fn kick_range(
     gravity: Vector3<f64>,
 ) -> bool {
     let dv = gravity * half_dt;
-    let mut sum = 0.0;
+    let mut finite = true;
     for k in 0..velocity.len() {
         let v = velocity[k] + force[k] * (half_dt / mass[k]) + dv;
         let w = angular_velocity[k] + torque[k] * (half_dt / inertia[k]);
         velocity[k] = v;
         angular_velocity[k] = w;
-        sum += v.x + v.y + v.z + w.x + w.y + w.z;
+        // A sum is finite only if every term is; a tree of sums keeps the loop free of a
+        // floating-point dependency chain.
+        finite &= ((v.x + v.y) + (v.z + w.x) + (w.y + w.z)).is_finite();
     }
-    sum.is_finite()
+    finite
 }
 
 /// Sets `values` to `external` (if it is non-empty) or zero.
