@@ -26,7 +26,9 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{kick_drift, use_threads};
+use crate::integrate::kick_drift;
+#[cfg(feature = "parallel")]
+use crate::integrate::use_threads;
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
