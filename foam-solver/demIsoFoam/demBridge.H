@@ -34,6 +34,7 @@ Description
 #include "volFields.H"
 
 #include <cstdint>
+#include <fenv.h>
 #include <type_traits>
 
 // The bridge passes fields as plain double arrays; these are the layouts it relies on.
@@ -75,6 +76,48 @@ inline rust::Slice<double> slice(vectorField& field)
     );
 }
 
+//- Holds OpenFOAM's floating-point traps (FOAM_SIGFPE) off while Rust runs:
+//  Rust code may form an inf or NaN on purpose (e.g. a fold from infinity)
+//  and checks its results itself, returning an error naming the cause.
+class fpTrapGuard
+{
+    int saved_;
+
+public:
+
+    fpTrapGuard()
+    :
+        saved_(fegetexcept())
+    {
+        fedisableexcept(FE_ALL_EXCEPT);
+    }
+
+    ~fpTrapGuard()
+    {
+        feclearexcept(FE_ALL_EXCEPT);
+        feenableexcept(saved_);
+    }
+
+    fpTrapGuard(const fpTrapGuard&) = delete;
+    void operator=(const fpTrapGuard&) = delete;
+};
+
+//- The values of a scalar field as a read-only Rust slice (n values)
+inline rust::Slice<const double> constSlice(const scalarField& field)
+{
+    return rust::Slice<const double>(field.cdata(), field.size());
+}
+
+//- The values of a vector field as a read-only Rust slice (3n values)
+inline rust::Slice<const double> constSlice(const vectorField& field)
+{
+    return rust::Slice<const double>
+    (
+        reinterpret_cast<const double*>(field.cdata()),
+        3*static_cast<std::size_t>(field.size())
+    );
+}
+
 //- Create the coupling for a mesh of nCells cells; FatalError on bad settings
 inline rust::Box<dem::Coupling> newCoupling
 (
@@ -84,6 +127,7 @@ inline rust::Box<dem::Coupling> newCoupling
 {
     try
     {
+        const fpTrapGuard guard;
         return dem::new_coupling(settings, static_cast<std::size_t>(nCells));
     }
     catch (const rust::Error& error)
@@ -110,6 +154,7 @@ inline void fillExchangeFields
 {
     try
     {
+        const fpTrapGuard guard;
         coupling.fill_exchange_fields
         (
             slice(voidfraction.primitiveFieldRef()),

@@ -77,6 +77,11 @@ Description
 #include "zeroGradientFvPatchFields.H"
 
 #include <cstdio>
+#include <chrono>
+#include <vector>
+#include <array>
+#include "wallPolyPatch.H"
+#include "OFstream.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -103,6 +108,11 @@ int main(int argc, char *argv[])
     #include "createFields.H"
     #include "initCorrectPhi.H"
     #include "interfaceForce.H"
+    #include "createParticles.H"
+
+    // coupling off with particles: granular flow in the mesh's walls, no fluid solve
+    const bool fluidSolve = !(demParticles && !demSettings.coupled());
+    dem::StepReport demReport{};
 
     turbulence->validate();
 
@@ -125,9 +135,21 @@ int main(int argc, char *argv[])
 
         #include "exchangeFields.H"
 
+        double interfaceSeconds = 0, fluidSeconds = 0;
+
         // --- Pressure-velocity PIMPLE corrector loop
-        while (pimple.loop())
+        while (fluidSolve && pimple.loop())
         {
+            auto stageClock = std::chrono::steady_clock::now();
+            auto lap = [&stageClock]()
+            {
+                const auto now = std::chrono::steady_clock::now();
+                const double seconds =
+                    std::chrono::duration<double>(now - stageClock).count();
+                stageClock = now;
+                return seconds;
+            };
+
             if (twoPhase)
             {
                 immiscibleIncompressibleTwoPhaseMixture& mixture = mixturePtr();
@@ -146,6 +168,7 @@ int main(int argc, char *argv[])
             }
 
             epsRho == voidfraction*rho;
+            interfaceSeconds += lap();
 
             if (pimple.frozenFlow())
             {
@@ -164,9 +187,49 @@ int main(int argc, char *argv[])
             {
                 turbulence->correct();
             }
+            fluidSeconds += lap();
         }
 
         runTime.write();
+
+        if (demParticles)
+        {
+            demStatsPtr()
+                << runTime.timeName() << ' ' << label(demReport.particles)
+                << ' ' << demReport.kinetic_energy
+                << ' ' << demReport.max_overlap_ratio
+                << ' ' << label(demReport.sub_steps)
+                << ' ' << demReport.dem_seconds
+                << ' ' << demReport.mapping_seconds
+                << ' ' << demReport.smoothing_seconds
+                << ' ' << interfaceSeconds << ' ' << fluidSeconds
+                << ' ' << demReport.momentum_mismatch
+                << ' ' << demReport.void_fraction_min
+                << ' ' << demReport.void_fraction_max << endl;
+
+            if (runTime.writeTime())
+            {
+                try
+                {
+                    const demBridge::fpTrapGuard guard;
+                    coupling->write_output
+                    (
+                        runTime.value(),
+                        rust::Str(std::string(runTime.path()/"particles").c_str()),
+                        rust::Str
+                        (
+                            std::string(runTime.timePath()/"dem"/"restart.bin").c_str()
+                        )
+                    );
+                }
+                catch (const rust::Error& error)
+                {
+                    FatalErrorInFunction
+                        << "dem-bridge: writing the particles failed:" << nl
+                        << "    " << error.what() << nl << exit(FatalError);
+                }
+            }
+        }
 
         runTime.printExecutionTime(Info);
     }

@@ -1,12 +1,13 @@
 //! The opaque coupling handle behind the bridge and the checks of its settings.
 //!
-//! Issue 2 scope: no particles exist yet, so the exchange fields are the no-particle ones
-//! (void fraction untouched, drag and forces zero). Particle stepping and mapping arrive with the
-//! mesh geometry in a later bridge extension; they will call into rust-dem, not live here.
+//! Without particles (no `particles` section) the exchange fields are the no-particle ones (void
+//! fraction untouched, drag and forces zero). With particles, [`Coupling::step`] runs one fluid
+//! step of DESIGN.md section 6, steps 1-3, calling into rust-dem (the physics lives there).
 
 use std::fmt;
 
 use crate::ffi::CouplingSettings;
+use crate::particle_step::ParticleState;
 
 /// An error returned across the bridge; C++ receives its text as `rust::Error::what()`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -24,11 +25,13 @@ const COUPLING_MODES: [&str; 3] = ["off", "oneWay", "twoWay"];
 const VOID_FRACTION_MODELS: [&str; 2] = ["centre", "divided"];
 const SMOOTHING_TYPES: [&str; 2] = ["none", "diffusion"];
 
-/// The coupling state of one run: the checked settings, the mesh size and (later) the particles.
-#[derive(Debug)]
+/// The coupling state of one run: the checked settings, the mesh size, and once the mesh and
+/// particles have been handed over, the particle state.
 pub struct Coupling {
-    settings: CouplingSettings,
-    n_cells: usize,
+    pub(crate) settings: CouplingSettings,
+    pub(crate) n_cells: usize,
+    pub(crate) particles: Option<ParticleState>,
+    pub(crate) mesh: Option<rust_dem::coupling::FoamMesh>,
 }
 
 fn check_name(entry: &str, value: &str, valid: &[&str]) -> Result<(), BridgeError> {
@@ -82,7 +85,7 @@ fn check_settings(settings: &CouplingSettings) -> Result<(), BridgeError> {
     })
 }
 
-fn check_length(name: &str, actual: usize, expected: usize) -> Result<(), BridgeError> {
+pub(crate) fn check_length(name: &str, actual: usize, expected: usize) -> Result<(), BridgeError> {
     if actual == expected {
         Ok(())
     } else {
@@ -99,13 +102,13 @@ pub fn new_coupling(
     n_cells: usize,
 ) -> Result<Box<Coupling>, BridgeError> {
     check_settings(settings)?;
-    Ok(Box::new(Coupling { settings: settings.clone(), n_cells }))
+    Ok(Box::new(Coupling { settings: settings.clone(), n_cells, particles: None, mesh: None }))
 }
 
 impl Coupling {
-    /// The number of particles currently held (always 0 until particles are added).
+    /// The number of particles currently held (0 until particles are added).
     pub fn n_particles(&self) -> usize {
-        0
+        self.particles.as_ref().map_or(0, |state| state.simulation.particle_count())
     }
 
     /// The settings in effect.

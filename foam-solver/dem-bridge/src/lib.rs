@@ -10,6 +10,8 @@
 #![warn(missing_docs)]
 
 mod coupling;
+mod particle_setup;
+mod particle_step;
 
 pub use coupling::{new_coupling, version, BridgeError, Coupling};
 
@@ -36,6 +38,135 @@ pub mod ffi {
         pub dem_time_step_fraction: f64,
     }
 
+    /// One entry of `materials` in demProperties (SI units; see rust-dem `Material`).
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct MaterialEntry {
+        /// The material's name, as referred to by `material <name>;` in fills and walls.
+        pub name: String,
+        /// Density, kg/m^3 (> 0).
+        pub density: f64,
+        /// Young's modulus, Pa (> 0).
+        pub youngs_modulus: f64,
+        /// Poisson's ratio, in (-1, 0.5).
+        pub poisson_ratio: f64,
+        /// Normal coefficient of restitution, in (0, 1].
+        pub restitution: f64,
+        /// Sliding friction coefficient (>= 0).
+        pub friction: f64,
+        /// Rolling friction coefficient (>= 0; default 0).
+        pub rolling_friction: f64,
+    }
+
+    /// One initial particle fill of the `particles` section of demProperties.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct FillEntry {
+        /// The fill's name in demProperties (for messages).
+        pub name: String,
+        /// `type`: "lattice" (simple cubic, touching), "random" (seeded) or "file".
+        pub method: String,
+        /// `box (min) (max)`: lower corner of the region, m (lattice, random).
+        pub box_min: [f64; 3],
+        /// Upper corner of the region, m.
+        pub box_max: [f64; 3],
+        /// `diameter`: particle diameter, m (0 when `distribution` is used).
+        pub diameter: f64,
+        /// `distribution { type uniform; min ...; max ...; }`: smallest diameter, m (0: none).
+        pub min_diameter: f64,
+        /// Largest diameter of the uniform distribution, m (0: none).
+        pub max_diameter: f64,
+        /// `count`: number of particles of a random fill; the most of a lattice fill (0: no limit).
+        pub count: usize,
+        /// `seed`: random seed (default 1).
+        pub seed: u64,
+        /// `file`: particle file (x y z [d] per line), relative to the case (method "file").
+        pub file: String,
+        /// `material`: material name (default: the first material).
+        pub material: String,
+        /// `velocity`: initial velocity, m/s (default zero).
+        pub velocity: [f64; 3],
+    }
+
+    /// A particle wall: a mesh patch, its material and its prescribed velocity.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct WallEntry {
+        /// The patch name (constant/polyMesh/boundary).
+        pub patch: String,
+        /// The wall material name.
+        pub material: String,
+        /// Prescribed velocity of the particle wall, m/s (zero for a fixed wall).
+        pub velocity: [f64; 3],
+    }
+
+    /// The particle part of demProperties: materials, fills, walls and model choices.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct ParticleSetup {
+        /// `materials { <name> { ... } ... }`, in file order; index 0 is the default.
+        pub materials: Vec<MaterialEntry>,
+        /// `particles { <fill> { ... } ... }`.
+        pub fills: Vec<FillEntry>,
+        /// Particle walls (the solver fills in every wall-type patch unless `particleWalls` lists them).
+        pub walls: Vec<WallEntry>,
+        /// Gravity, m/s^2 (constant/g).
+        pub gravity: [f64; 3],
+        /// `normalModel`: "hertz".
+        pub normal_model: String,
+        /// `tangentialModel`: "mindlin" or "none".
+        pub tangential_model: String,
+        /// `rollingModel`: "none", "constantTorque" or "epsd".
+        pub rolling_model: String,
+        /// `dragModel`: "DiFelice", "Gidaspow", "Beetstra" or "SchillerNaumann".
+        pub drag_model: String,
+        /// `forces`: the fluid forces on particles besides drag: "pressureGradient", "viscousStress".
+        pub forces: Vec<String>,
+    }
+
+    /// One boundary patch of the mesh.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct PatchEntry {
+        /// Patch name.
+        pub name: String,
+        /// First face index.
+        pub start: usize,
+        /// Number of faces.
+        pub size: usize,
+        /// OpenFOAM patch type ("wall", "patch", "empty", ...).
+        pub type_name: String,
+    }
+
+    /// What one coupled step did (for the log line and postProcessing/dem/0/demStats.dat).
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct StepReport {
+        /// Number of particles.
+        pub particles: usize,
+        /// DEM sub-steps taken in this fluid step.
+        pub sub_steps: usize,
+        /// DEM time step, s.
+        pub dem_time_step: f64,
+        /// Kinetic energy (translation + rotation) of all particles, J.
+        pub kinetic_energy: f64,
+        /// Largest overlap / diameter of the last sub-step.
+        pub max_overlap_ratio: f64,
+        /// Sum of the drag forces on the particles in this step, N.
+        pub drag_on_particles: [f64; 3],
+        /// Integral of the exchange term Ksl (U - Us) over the mesh, N.
+        pub exchange_integral: [f64; 3],
+        /// |drag_on_particles - exchange_integral| / max(|drag_on_particles|, |exchange_integral|)
+        /// (0 when both vanish; -1 when not checked, i.e. not twoWay).
+        pub momentum_mismatch: f64,
+        /// Smallest and largest mapped void fraction.
+        pub void_fraction_min: f64,
+        /// Largest mapped void fraction.
+        pub void_fraction_max: f64,
+        /// Solid volume moved to neighbouring cells by the bounding, m^3.
+        pub moved_volume: f64,
+        /// Wall seconds in the DEM sub-steps.
+        pub dem_seconds: f64,
+        /// Wall seconds in point location, mapping, interpolation and drag.
+        pub mapping_seconds: f64,
+        /// Wall seconds in smoothing.
+        pub smoothing_seconds: f64,
+    }
+
     extern "Rust" {
         /// The coupling state of one run: particles (none yet) and the mesh size.
         type Coupling;
@@ -58,6 +189,61 @@ pub mod ffi {
             us: &mut [f64],
             force_density: &mut [f64],
         ) -> Result<()>;
+
+        /// Hands over the mesh (once): points (3 per point), faces as flat point labels with
+        /// offsets (n_faces + 1), owner, neighbour, cell centres (3 per cell), cell volumes,
+        /// face area vectors and face centres (3 per face), and the boundary patches.
+        #[allow(clippy::too_many_arguments)]
+        fn set_mesh(
+            self: &mut Coupling,
+            points: &[f64],
+            face_points: &[i32],
+            face_offsets: &[i32],
+            owner: &[i32],
+            neighbour: &[i32],
+            cell_centres: &[f64],
+            cell_volumes: &[f64],
+            face_areas: &[f64],
+            face_centres: &[f64],
+            patches: &Vec<PatchEntry>,
+        ) -> Result<()>;
+
+        /// Creates the particles (after `set_mesh`): from `restart_file` if that file exists
+        /// (then `setup` supplies nothing but is still checked), else from the fills of `setup`.
+        /// `case_dir` resolves relative particle file names. Returns true when restarted.
+        fn set_particles(self: &mut Coupling, setup: &ParticleSetup, case_dir: &str, restart_file: &str) -> Result<bool>;
+
+        /// The void fraction of the particles where they are now (mapping, smoothing, bounding),
+        /// written into `voidfraction` (n_cells) when the coupling is twoWay or off; call once
+        /// after `set_particles` so the first step's d(eps)/dt holds only the particles' motion.
+        fn initial_void_fraction(self: &mut Coupling, voidfraction: &mut [f64]) -> Result<()>;
+
+        /// One fluid step of dt_fluid seconds (DESIGN.md section 6, steps 1-3): fluid forces
+        /// on the particles from the cell values u (3n, m/s, interstitial), grad_p (3n, Pa/m),
+        /// div_tau (3n, N/m^3), rho (n, kg/m^3), mu (n, Pa s); the DEM sub-steps; mapping,
+        /// smoothing and bounding; then fills voidfraction, ksl, us and force_density as
+        /// `fill_exchange_fields` does.
+        #[allow(clippy::too_many_arguments)]
+        fn step(
+            self: &mut Coupling,
+            dt_fluid: f64,
+            u: &[f64],
+            grad_p: &[f64],
+            div_tau: &[f64],
+            rho: &[f64],
+            mu: &[f64],
+            voidfraction: &mut [f64],
+            ksl: &mut [f64],
+            us: &mut [f64],
+            force_density: &mut [f64],
+        ) -> Result<StepReport>;
+
+        /// Writes the particles at `time` (s): the next `.vtp` of `<series_dir>/particles.vtp.series`,
+        /// and the restart state to `restart_file` (directories are created).
+        fn write_output(self: &mut Coupling, time: f64, series_dir: &str, restart_file: &str) -> Result<()>;
+
+        /// The settings of the particle side in effect, one per line, for the start-up log.
+        fn describe(self: &Coupling) -> String;
 
         /// The bridge's crate name and version, e.g. "dem-bridge 0.1.0", for the start-up log.
         fn version() -> String;

@@ -162,7 +162,17 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
             "voidFractionMin",
             "smoothing",
             "demTimeStepFraction",
-            "particles"
+            "particles",
+            // the particle side, read in createParticles.H
+            "materials",
+            "particleWalls",
+            "movingWalls",
+            "wallMaterial",
+            "normalModel",
+            "tangentialModel",
+            "rollingModel",
+            "dragModel",
+            "forces"
         }
     );
 
@@ -284,7 +294,7 @@ void Foam::demProperties::print(Ostream& os) const
         << "; length " << smoothingLength_ << "; }" << nl
         << "    demTimeStepFraction  " << demTimeStepFraction_ << nl
         << "    particles            "
-        << (hasParticles_ ? "section present, not read yet (issue 4)" : "none")
+        << (hasParticles_ ? "section present (settings below)" : "none")
         << nl;
 }
 
