@@ -1,0 +1,131 @@
+"""A single glass sphere settling in still water reaches the terminal
+velocity of the selected drag correlation within 2 %.
+
+Reference: the force balance of a sphere at terminal velocity v_t,
+    (rho_p - rho_f) g pi d^3 / 6 = 1/2 C_d(Re) rho_f (pi d^2 / 4) v_t^2,
+with the Dallavalle C_d(Re) = (0.63 + 4.8 / sqrt(Re))^2, Re = rho_f d v_t / mu,
+which is Di Felice's (1994) drag at eps = 1 (the sphere occupies 5e-4 of its
+cell). Solved here by bisection, independently of rust-dem. The particle
+speed is read from postProcessing/dem/0/demStats.dat (kinetic energy of the
+one particle: a falling sphere does not rotate).
+
+Coupling oneWay: the still water stays still, so the slip is the particle
+velocity (two-way, the water in the particle's cell would follow it). The
+buoyancy is the pressureGradient force -V_p grad p of the hydrostatic p.
+"""
+
+import math
+import os
+import re
+
+import numpy as np
+
+from conftest import CASES
+from foam_case import copy_case, set_entry
+
+RHO_P, RHO_F, MU, D, G = 2500.0, 1000.0, 1.0e-3, 0.002, 9.81
+
+BLOCK_MESH = """FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
+// 0.04 x 0.24 x 0.04 m, 20 mm cells
+vertices
+(
+    (0 0 0) (0.04 0 0) (0.04 0.24 0) (0 0.24 0)
+    (0 0 0.04) (0.04 0 0.04) (0.04 0.24 0.04) (0 0.24 0.04)
+);
+blocks ( hex (0 1 2 3 4 5 6 7) (2 12 2) simpleGrading (1 1 1) );
+boundary
+(
+    leftWall    { type wall; faces ((0 4 7 3)); }
+    rightWall   { type wall; faces ((1 2 6 5)); }
+    lowerWall   { type wall; faces ((0 1 5 4)); }
+    atmosphere  { type wall; faces ((3 7 6 2)); }
+    frontAndBack { type wall; faces ((0 3 2 1) (4 5 6 7)); }
+);
+"""
+
+DEM_PROPERTIES = """FoamFile { version 2.0; format ascii; class dictionary; object demProperties; }
+coupling            oneWay;
+voidFractionModel   divided;
+voidFractionMin     0.3;
+demTimeStepFraction 0.2;
+dragModel           DiFelice;
+forces              (pressureGradient viscousStress);
+materials
+{
+    glass { density 2500; youngsModulus 5e6; poissonRatio 0.25; restitution 0.9; friction 0.3; }
+}
+particles
+{
+    one
+    {
+        type        lattice;
+        box         (0.0085 0.1885 0.0085) (0.0115 0.1915 0.0115);
+        diameter    0.002;
+        count       1;
+    }
+}
+"""
+
+SET_FIELDS = """FoamFile { version 2.0; format ascii; class dictionary; object setFieldsDict; }
+// water up to y = 0.22 m, air in the top cell row of the closed box
+defaultFieldValues ( volScalarFieldValue alpha.water 0 );
+regions ( boxToCell { box (-1 -1 -1) (1 0.22 1); fieldValues ( volScalarFieldValue alpha.water 1 ); } );
+"""
+
+
+def dallavalle_terminal_velocity():
+    def residual(v):
+        reynolds = RHO_F * D * v / MU
+        cd = (0.63 + 4.8 / math.sqrt(reynolds)) ** 2
+        return (RHO_P - RHO_F) * G * math.pi * D**3 / 6 - 0.5 * cd * RHO_F * math.pi * D**2 / 4 * v**2
+
+    low, high = 1e-6, 10.0
+    for _ in range(200):
+        middle = 0.5 * (low + high)
+        if residual(middle) > 0:
+            low = middle
+        else:
+            high = middle
+    return 0.5 * (low + high)
+
+
+def test_sphere_reaches_the_di_felice_terminal_velocity(foam, tmp_path):
+    case = copy_case(os.path.join(CASES, "particleDamBreak"), str(tmp_path / "case"))
+    for name, text in (("system/blockMeshDict", BLOCK_MESH), ("constant/demProperties", DEM_PROPERTIES),
+                       ("system/setFieldsDict", SET_FIELDS)):
+        with open(os.path.join(case, name), "w") as handle:
+            handle.write(text)
+    control = os.path.join(case, "system", "controlDict")
+    set_entry(control, "endTime", "0.3")
+    set_entry(control, "adjustTimeStep", "no")
+    set_entry(control, "deltaT", "0.001")
+    set_entry(control, "writeInterval", "0.1")
+    foam.restore0(case)
+    # A closed box (the open top of particleDamBreak, on this coarse 3-D mesh,
+    # lets the pool start moving by itself: max Co 0.03 after 20 steps
+    # without particles, seen while writing this test)
+    for field, condition in (("U", "type noSlip;"), ("p_rgh", "type fixedFluxPressure; value uniform 0;"),
+                             ("alpha.water", "type zeroGradient;")):
+        path = os.path.join(case, "0", field)
+        with open(path) as handle:
+            text = handle.read()
+        text = re.sub(r"atmosphere\s*\{[^}]*\}", "atmosphere { " + condition + " }", text)
+        with open(path, "w") as handle:
+            handle.write(text)
+    solution = os.path.join(case, "system", "fvSolution")
+    with open(solution) as handle:
+        text = handle.read()
+    with open(solution, "w") as handle:
+        handle.write(re.sub(r"(PIMPLE\s*\{)", r"\1\n    pRefCell 0;\n    pRefValue 0;", text))
+    foam.run(case, "blockMesh")
+    foam.run(case, "setFields")
+    foam.run(case, "demIsoFoam")
+
+    table = np.loadtxt(os.path.join(case, "postProcessing", "dem", "0", "demStats.dat"))
+    assert np.all(table[:, 1] == 1), "one particle"
+    mass = RHO_P * math.pi * D**3 / 6
+    speed = np.sqrt(2 * table[:, 2] / mass)
+    reference = dallavalle_terminal_velocity()
+    # settled: the last 50 steps (0.05 s, > 1 relaxation time) change by < 0.1 %
+    assert np.ptp(speed[-50:]) < 1e-3 * reference
+    assert abs(speed[-1] - reference) <= 0.02 * reference, (speed[-1], reference)
