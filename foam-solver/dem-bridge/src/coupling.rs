@@ -34,6 +34,17 @@ pub struct Coupling {
     pub(crate) mesh: Option<rust_dem::coupling::FoamMesh>,
 }
 
+impl fmt::Debug for Coupling {
+    fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
+        formatter
+            .debug_struct("Coupling")
+            .field("settings", &self.settings)
+            .field("n_cells", &self.n_cells)
+            .field("n_particles", &self.n_particles())
+            .finish()
+    }
+}
+
 fn check_name(entry: &str, value: &str, valid: &[&str]) -> Result<(), BridgeError> {
     if valid.contains(&value) {
         Ok(())

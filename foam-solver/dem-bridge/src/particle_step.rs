@@ -461,3 +461,143 @@ impl Coupling {
         self.particles.as_ref().map_or_else(|| "    particles            none\n".to_string(), |s| s.description.clone())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coupling::new_coupling;
+    use crate::ffi::{CouplingSettings, FillEntry, MaterialEntry, WallEntry};
+    use rust_dem::coupling::mesh_builder::{box_mesh, BoxMeshSpec};
+
+    fn settings(mode: &str) -> CouplingSettings {
+        CouplingSettings {
+            coupling_mode: mode.into(),
+            void_fraction_model: "centre".into(),
+            void_fraction_min: 0.3,
+            smoothing_type: "none".into(),
+            smoothing_length: 0.0,
+            dem_time_step_fraction: 0.2,
+        }
+    }
+
+    fn setup(forces: &[&str], material: &str) -> ParticleSetup {
+        ParticleSetup {
+            materials: vec![MaterialEntry {
+                name: "glass".into(),
+                density: 2500.0,
+                youngs_modulus: 5e6,
+                poisson_ratio: 0.25,
+                restitution: 0.9,
+                friction: 0.3,
+                rolling_friction: 0.0,
+            }],
+            fills: vec![FillEntry {
+                name: "bed".into(),
+                method: "lattice".into(),
+                box_min: [0.0005; 3],
+                box_max: [0.0195, 0.0095, 0.0195],
+                diameter: 0.002,
+                min_diameter: 0.0,
+                max_diameter: 0.0,
+                count: 0,
+                seed: 1,
+                file: String::new(),
+                material: material.into(),
+                velocity: [0.0; 3],
+            }],
+            walls: ["xMin", "xMax", "yMin", "yMax", "zMin", "zMax"]
+                .iter()
+                .map(|p| WallEntry { patch: (*p).into(), material: String::new(), velocity: [0.0; 3] })
+                .collect(),
+            gravity: [0.0, -9.81, 0.0],
+            normal_model: "hertz".into(),
+            tangential_model: "mindlin".into(),
+            rolling_model: "none".into(),
+            drag_model: "DiFelice".into(),
+            forces: forces.iter().map(|f| (*f).into()).collect(),
+        }
+    }
+
+    /// A 4 x 4 x 4 box of 5 mm cells handed over as the solver does.
+    fn coupling_on_box(mode: &str) -> Box<Coupling> {
+        let mesh = box_mesh(&BoxMeshSpec::regular([4, 4, 4], Vector3::zeros(), Vector3::repeat(0.02))).expect("box mesh");
+        let flat = |v: &[Vector3<f64>]| v.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
+        let mut face_points = Vec::new();
+        let mut face_offsets = vec![0i32];
+        for face in 0..mesh.n_faces() {
+            face_points.extend(mesh.face(face).iter().map(|&p| p as i32));
+            face_offsets.push(face_points.len() as i32);
+        }
+        let patches: Vec<PatchEntry> = mesh
+            .patches()
+            .iter()
+            .map(|p| PatchEntry { name: p.name.clone(), start: p.start, size: p.size, type_name: "wall".into() })
+            .collect();
+        let mut coupling = new_coupling(&settings(mode), mesh.n_cells()).expect("settings");
+        coupling
+            .set_mesh(
+                &flat(mesh.points()),
+                &face_points,
+                &face_offsets,
+                &mesh.owner().iter().map(|&c| c as i32).collect::<Vec<_>>(),
+                &mesh.neighbour().iter().map(|&c| c as i32).collect::<Vec<_>>(),
+                &flat(mesh.cell_centres()),
+                mesh.cell_volumes(),
+                &flat(mesh.face_areas()),
+                &flat(mesh.face_centres()),
+                &patches,
+            )
+            .expect("mesh");
+        coupling
+    }
+
+    #[test]
+    fn two_way_step_conserves_volume_and_momentum() {
+        // References: eq. 13 (mapped solid volume = particle volume) and Newton's third law of
+        // the exchange (module doc), 1e-12 and 1e-10 relative.
+        let mut coupling = coupling_on_box("twoWay");
+        let restarted = coupling
+            .set_particles(&setup(&["pressureGradient", "viscousStress"], "glass"), ".", "")
+            .expect("particles");
+        assert!(!restarted);
+        let n_particles = coupling.n_particles();
+        assert_eq!(n_particles, 9 * 4 * 9);
+        let n = 64;
+        // A uniform upward water flow, hydrostatic pressure gradient
+        let u: Vec<f64> = (0..n).flat_map(|_| [0.0, 0.05, 0.0]).collect();
+        let grad_p: Vec<f64> = (0..n).flat_map(|_| [0.0, -9810.0, 0.0]).collect();
+        let (rho, mu) = (vec![1000.0; n], vec![1e-3; n]);
+        let mut eps = vec![1.0; n];
+        let (mut ksl, mut us, mut force_density) = (vec![0.0; n], vec![0.0; 3 * n], vec![0.0; 3 * n]);
+        for step in 0..3 {
+            let report = coupling
+                .step(1e-3, &u, &grad_p, &vec![0.0; 3 * n], &rho, &mu, &mut eps, &mut ksl, &mut us, &mut force_density)
+                .expect("step");
+            assert_eq!(report.particles, n_particles);
+            assert!(report.sub_steps >= 2);
+            assert!(report.momentum_mismatch >= 0.0 && report.momentum_mismatch < 1e-10, "{report:?}");
+            if step > 0 {
+                assert!(report.drag_on_particles[1] > 0.0, "upward flow drags the bed up");
+            }
+        }
+        let cell_volume = 0.005f64.powi(3);
+        let solid: f64 = eps.iter().map(|e| (1.0 - e) * cell_volume).sum();
+        let particles = n_particles as f64 * std::f64::consts::PI * 0.002f64.powi(3) / 6.0;
+        assert!(((solid - particles) / particles).abs() < 1e-12, "{solid} vs {particles}");
+        assert!(ksl.iter().any(|&k| k > 0.0));
+        assert!(force_density.iter().all(|&f| f == 0.0), "model A: nothing exchanged explicitly");
+    }
+
+    #[test]
+    fn bad_names_are_errors_listing_the_choices() {
+        let mut coupling = coupling_on_box("twoWay");
+        let error = coupling.set_particles(&setup(&["lift"], "glass"), ".", "").expect_err("unknown force");
+        assert!(error.0.contains("'lift'; valid choices: pressureGradient, viscousStress"), "{error}");
+        let error = coupling.set_particles(&setup(&[], "steel"), ".", "").expect_err("unknown material");
+        assert!(error.0.contains("'steel'; valid choices (materials): glass"), "{error}");
+        let mut bad_wall = setup(&[], "glass");
+        bad_wall.walls[0].patch = "lid".into();
+        let error = coupling.set_particles(&bad_wall, ".", "").expect_err("unknown patch");
+        assert!(error.0.contains("'lid'; valid choices (mesh patches): xMin"), "{error}");
+    }
+}
