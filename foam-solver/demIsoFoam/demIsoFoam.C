@@ -48,6 +48,15 @@ Description
     Void fraction: from the coupling when particles exist; otherwise read
     from 0/voidfraction if present (a static porous region), else 1.
 
+    Particles (a `particles` section in constant/demProperties, see
+    createParticles.H): the mesh is handed to rust-dem once; each fluid step
+    runs the DEM sub-steps with the fluid frozen, maps eps, Ksl and Us
+    (exchangeFields.H), projects phi onto the new d(eps)/dt, then solves the
+    interface and PIMPLE. `coupling off` with particles is granular flow in
+    the mesh's walls with no fluid solve. At each write time: particles/
+    (VTK PolyData + .series), <time>/dem/restart.bin; per step: a log line
+    and postProcessing/dem/<startTime>/demStats.dat.
+
     Phases: constant/transportProperties with `phases (water air);` gives
     the two-phase (VoF) solver; without `phases` the case is single-phase
     (gas-solid scenes): `transportModel Newtonian; nu ...; rho ...;` and no
