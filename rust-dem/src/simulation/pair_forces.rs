@@ -9,7 +9,9 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{ContactGeometry, ContactHistory, ContactModel, PairTable, RollingModel};
+use crate::contact::normal_hertz::hertz_normal_force;
+use crate::contact::tangential_mindlin::mindlin_tangential_force;
+use crate::contact::{ContactGeometry, ContactHistory, ContactModel, NormalModel, PairTable, RollingModel, TangentialModel};
 
 /// Read-only views of the particle arrays the force passes need (the velocities are passed to
 /// each task separately, as slices of the range the task owns).
@@ -93,6 +95,13 @@ impl PairPass<'_> {
         tangential: &mut [Vector3<f64>],
         rolling: &mut [Vector3<f64>],
     ) -> OverlapRecord {
+        let plain = self.model.normal == NormalModel::Hertz
+            && self.model.tangential == TangentialModel::Mindlin
+            && self.model.rolling == RollingModel::None
+            && rolling.is_empty();
+        if plain {
+            return self.run_hertz_mindlin(owners, base, velocity, angular_velocity, force, torque, tangential);
+        }
         let s = &self.particles;
         let keep_rolling = !rolling.is_empty();
         let epsd = self.model.rolling == RollingModel::Epsd;
@@ -166,6 +175,101 @@ impl PairPass<'_> {
                 let jl = j - base;
                 force[jl] -= result.force;
                 torque[jl] -= result.rolling_torque + moment * rj;
+                let smaller = ri.min(rj);
+                if overlap > record.ratio * 2.0 * smaller {
+                    let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
+                    record = OverlapRecord { ratio: overlap / (2.0 * smaller), index, partner: Some(partner), wall: None };
+                }
+            }
+            force[i - base] += fi;
+            torque[i - base] += ti;
+        }
+        record
+    }
+
+    /// [`Self::run`] for Hertz + Mindlin without rolling resistance, the default law: the same
+    /// arithmetic as `ContactModel::force` in the same order (so the same bits), written out
+    /// so that no rolling terms, model dispatch or intermediate structs remain in the loop.
+    #[allow(clippy::too_many_arguments)]
+    fn run_hertz_mindlin(
+        &self,
+        owners: std::ops::Range<usize>,
+        base: usize,
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+    ) -> OverlapRecord {
+        let s = &self.particles;
+        let dt = self.dt;
+        let first_pair = self.offsets[owners.start] as usize;
+        let mut record = OverlapRecord::default();
+        for i in owners {
+            let xi = s.position[i];
+            let vi = velocity[i - base];
+            let wi = angular_velocity[i - base];
+            let ri = s.radius[i];
+            let mi = s.mass[i];
+            let idi = s.id[i];
+            let mat_i = s.material[i];
+            let mut fi = Vector3::zeros();
+            let mut ti = Vector3::zeros();
+            let row = self.offsets[i] as usize..self.offsets[i + 1] as usize;
+            let history_row = &mut tangential[row.start - first_pair..row.end - first_pair];
+            for (&partner, history) in self.partner[row].iter().zip(history_row.iter_mut()) {
+                let j = partner as usize;
+                let d = xi - s.position[j];
+                let rj = s.radius[j];
+                let reach = ri + rj;
+                let distance_squared = d.norm_squared();
+                if distance_squared >= reach * reach {
+                    // Not touching: the contact (if any) has ended, its history is forgotten.
+                    *history = Vector3::zeros();
+                    continue;
+                }
+                let distance = distance_squared.sqrt();
+                let overlap = reach - distance;
+                if !(overlap > 0.0) {
+                    // Touching only within rounding: no force, as `ContactModel::force`.
+                    *history = Vector3::zeros();
+                    continue;
+                }
+                let n = d * (1.0 / distance);
+                let mj = s.mass[j];
+                let jl = j - base;
+                let wj = angular_velocity[jl];
+                let relative_velocity = vi - velocity[jl] - (wi * ri + wj * rj).cross(&n);
+                // History is stored from the lower-id side; convert to i's side and back.
+                let sign = if idi < s.id[j] { 1.0 } else { -1.0 };
+                let mass_sum = mi + mj;
+                let inverse = 1.0 / (reach * mass_sum);
+                let effective_radius = ri * rj * mass_sum * inverse;
+                let effective_mass = mi * mj * reach * inverse;
+                let props = self.table.pair(mat_i, s.material[j]);
+                // Normal law (normal_hertz.rs).
+                let normal_speed = relative_velocity.dot(&n);
+                let normal = hertz_normal_force(props, overlap, effective_radius, effective_mass, normal_speed);
+                // Tangential law (tangential_mindlin.rs).
+                let tangential_velocity = relative_velocity - n * normal_speed;
+                let mut spring = *history * sign;
+                let contact_force = n * normal.force
+                    + mindlin_tangential_force(
+                        props,
+                        normal.sqrt_radius_overlap,
+                        normal.damping_coefficient,
+                        &n,
+                        &tangential_velocity,
+                        normal.force,
+                        dt,
+                        &mut spring,
+                    );
+                *history = spring * sign;
+                let moment = n.cross(&contact_force);
+                fi += contact_force;
+                ti -= moment * ri;
+                force[jl] -= contact_force;
+                torque[jl] -= moment * rj;
                 let smaller = ri.min(rj);
                 if overlap > record.ratio * 2.0 * smaller {
                     let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
