@@ -9,11 +9,12 @@ uninterrupted run: the DEM state (restart files compared byte by byte) and
 the mapped fields voidfraction, Ksl, Us (compared exactly).
 
 NOT covered (issue 4 asks for it, it does not hold yet): 0 -> T vs
-0 -> T/2 -> T for the whole run. The fluid part of demIsoFoam does not
-restart exactly even without particles (measured while writing this test:
-max |dU| = 6.6e-6 m/s of 0.21 m/s after one step, this case with the
-particles section removed), and the particles feel that difference from
-the second step on.
+0 -> T/2 -> T for the whole run. The fluid part does not restart exactly
+even without particles, and neither does OpenFOAM's own interIsoFoam:
+measured while writing this test on this case without its particles
+section, max |dU| = 6.644553e-6 m/s (of 0.21 m/s) one step after a restart,
+the same figure for demIsoFoam and interIsoFoam; the particles feel that
+difference from the second step on.
 """
 
 import os
