@@ -148,6 +148,10 @@ def main():
         fail(f"no alpha.water.* dictionary in {MULES_TUTORIAL}/system/fvSolution")
 
     work = tempfile.mkdtemp(prefix="damBreak-bench.")
+    # Run a private copy: one binary for every run, even if the tree is rebuilt meanwhile.
+    solver_copy = os.path.join(work, "demIsoFoam")
+    shutil.copy2(shutil.which("demIsoFoam"), solver_copy)
+    executables = {"demIsoFoam": solver_copy, "interIsoFoam": "interIsoFoam", "interFoam": "interFoam"}
     cases = {
         "iso": os.path.join(work, "iso"),
         "isoMULES": os.path.join(work, "isoMULES"),
@@ -169,7 +173,7 @@ def main():
     for repeat in range(args.repeat):
         order = runs if repeat % 2 == 0 else list(reversed(runs))
         for case, solver in order:
-            cpu, wall, steps = timed_run(solver, cases[case], solver)
+            cpu, wall, steps = timed_run(executables[solver], cases[case], solver)
             print(f"  run {repeat + 1}: {case:9s} {solver:13s} {steps:5d} steps "
                   f"cpu {cpu:7.2f} s  wall {wall:7.2f} s", flush=True)
             previous = best.get((case, solver))
