@@ -161,9 +161,11 @@ pub mod ffi {
         pub moved_volume: f64,
         /// Wall seconds in the DEM sub-steps.
         pub dem_seconds: f64,
-        /// Wall seconds in point location, mapping, interpolation and drag.
+        /// Wall seconds in point location, mapping, interpolation, drag and the exchange fields
+        /// (this includes the smoothing of Ksl, Ksl Us and of the fluid velocity seen by the
+        /// particles, which the smoothing operator does inside the exchange calls).
         pub mapping_seconds: f64,
-        /// Wall seconds in smoothing.
+        /// Wall seconds in smoothing the solid fraction.
         pub smoothing_seconds: f64,
     }
 

@@ -359,7 +359,8 @@ impl Coupling {
             store.enable_external_forces();
             store.external_force.copy_from_slice(&external);
         }
-        mapping_seconds += clock.elapsed().as_secs_f64();
+        // (the smoothing of a first-step mapping is counted as smoothing only)
+        mapping_seconds += clock.elapsed().as_secs_f64() - smoothing_seconds;
 
         // 2. DEM sub-steps (eq. 17): n = ceil(dt_fluid / (chi dt_Rayleigh)), exactly dt_fluid in all.
         let clock = Instant::now();
@@ -378,6 +379,7 @@ impl Coupling {
 
         // 3. Mapping, smoothing, bounding and the exchange fields at the new positions.
         let clock = Instant::now();
+        let smoothing_before = smoothing_seconds;
         let mapped = state.map(&mut smoothing_seconds)?;
         ksl.fill(0.0);
         us.fill(0.0);
@@ -399,7 +401,7 @@ impl Coupling {
             }
             state.last = Some((mapped.clone(), beta));
         }
-        mapping_seconds += clock.elapsed().as_secs_f64() - smoothing_seconds.min(clock.elapsed().as_secs_f64());
+        mapping_seconds += clock.elapsed().as_secs_f64() - (smoothing_seconds - smoothing_before);
         let (eps_min, eps_max) = mapped
             .void_fraction
             .iter()
