@@ -100,6 +100,13 @@ impl PairPass<'_> {
             && self.model.rolling == RollingModel::None
             && rolling.is_empty();
         if plain {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor supports AVX2 (checked just above).
+                return unsafe {
+                    self.run_hertz_mindlin_avx2(owners, base, velocity, angular_velocity, force, torque, tangential)
+                };
+            }
             return self.run_hertz_mindlin(owners, base, velocity, angular_velocity, force, torque, tangential);
         }
         let s = &self.particles;
@@ -190,7 +197,31 @@ impl PairPass<'_> {
     /// [`Self::run`] for Hertz + Mindlin without rolling resistance, the default law: the same
     /// arithmetic as `ContactModel::force` in the same order (so the same bits), written out
     /// so that no rolling terms, model dispatch or intermediate structs remain in the loop.
+    /// [`Self::run_hertz_mindlin`] compiled for AVX2: the three-operand instruction forms save
+    /// most register copies of the SSE2 baseline (about 5 % of the step in the dense bed). No
+    /// fused multiply-add is generated (Rust never contracts a * b + c), so the results are the
+    /// same bits as the baseline build.
+    ///
+    /// # Safety
+    /// The processor must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
+    unsafe fn run_hertz_mindlin_avx2(
+        &self,
+        owners: std::ops::Range<usize>,
+        base: usize,
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+    ) -> OverlapRecord {
+        self.run_hertz_mindlin(owners, base, velocity, angular_velocity, force, torque, tangential)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn run_hertz_mindlin(
         &self,
         owners: std::ops::Range<usize>,
