@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use rust_dem::contact::Material;
 use rust_dem::init::InitialParticle;
 use rust_dem::simulation::{DemSettings, Simulation};
-use rust_dem::walls::{Plane, Walls};
+use rust_dem::walls::Walls;
 
 fn scene() -> Simulation {
     let mut settings = DemSettings::default();
@@ -41,17 +41,8 @@ fn scene() -> Simulation {
         }
     }
     let side = 21.0 * spacing;
-    let z = Vector3::zeros();
-    let far = Vector3::repeat(side);
-    let planes = vec![
-        Plane::new(z, Vector3::x(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::x(), z, 0).unwrap(),
-        Plane::new(z, Vector3::y(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::y(), z, 0).unwrap(),
-        Plane::new(z, Vector3::z(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::z(), z, 0).unwrap(),
-    ];
-    Simulation::new(settings, &particles, Walls { planes, meshes: vec![] }).unwrap()
+    let walls = Walls::closed_box(Vector3::zeros(), Vector3::repeat(side), 0).unwrap();
+    Simulation::new(settings, &particles, walls).unwrap()
 }
 
 /// FNV-1a over the bits of the whole particle state and contact history, in storage order.

@@ -19,21 +19,11 @@ use rand_chacha::ChaCha8Rng;
 use rust_dem::contact::Material;
 use rust_dem::init::InitialParticle;
 use rust_dem::simulation::{DemSettings, Simulation};
-use rust_dem::walls::{Plane, Walls};
+use rust_dem::walls::Walls;
 
 /// Closed box [0, side]^3 of six planes.
 fn box_walls(side: f64) -> Walls {
-    let z = Vector3::zeros();
-    let far = Vector3::repeat(side);
-    let planes = vec![
-        Plane::new(z, Vector3::x(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::x(), z, 0).unwrap(),
-        Plane::new(z, Vector3::y(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::y(), z, 0).unwrap(),
-        Plane::new(z, Vector3::z(), z, 0).unwrap(),
-        Plane::new(far, -Vector3::z(), z, 0).unwrap(),
-    ];
-    Walls { planes, meshes: vec![] }
+    Walls::closed_box(Vector3::zeros(), Vector3::repeat(side), 0).unwrap()
 }
 
 /// 1,000 spheres of 2 mm on a 10^3 lattice of spacing 3 mm with random velocities (seeded).

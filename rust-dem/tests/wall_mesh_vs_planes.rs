@@ -14,19 +14,10 @@ use rust_dem::contact::{ContactGeometry, ContactHistory, ContactModel, Material,
 use rust_dem::init::InitialParticle;
 use rust_dem::integrate::time_step::TimeStepSettings;
 use rust_dem::simulation::{DemSettings, Simulation};
-use rust_dem::walls::{Plane, TriangleMesh, WallContact, Walls};
+use rust_dem::walls::{TriangleMesh, WallContact, Walls};
 
 fn box_planes(size: Vector3<f64>) -> Walls {
-    let mut planes = Vec::new();
-    for k in 0..3 {
-        let mut n = Vector3::zeros();
-        n[k] = 1.0;
-        planes.push(Plane::new(Vector3::zeros(), n, Vector3::zeros(), 1).unwrap());
-        let mut far = Vector3::zeros();
-        far[k] = size[k];
-        planes.push(Plane::new(far, -n, Vector3::zeros(), 1).unwrap());
-    }
-    Walls { planes, meshes: vec![] }
+    Walls::closed_box(Vector3::zeros(), size, 1).unwrap()
 }
 
 fn box_mesh(size: Vector3<f64>) -> Walls {

@@ -19,6 +19,19 @@ pub struct Walls {
 }
 
 impl Walls {
+    /// The closed, resting, axis-aligned box [min, max] (m) of six planes with normals into the
+    /// box, in the order x-, x+, y-, y+, z-, z+ (wall indices 0..6), all of `material`.
+    pub fn closed_box(min: Vector3<f64>, max: Vector3<f64>, material: u16) -> Result<Self, DemError> {
+        let rest = Vector3::zeros();
+        let mut planes = Vec::with_capacity(6);
+        for axis in 0..3 {
+            let normal = Vector3::ith(axis, 1.0);
+            planes.push(Plane::new(min, normal, rest, material)?);
+            planes.push(Plane::new(max, -normal, rest, material)?);
+        }
+        Ok(Self { planes, meshes: Vec::new() })
+    }
+
     /// Clears `out` and fills it with every contact of the sphere (centre m, radius m) with the
     /// walls: planes in order, then each mesh's filtered contacts. Contacts of different walls are
     /// not filtered against each other (a plane and a mesh that coincide both push).
