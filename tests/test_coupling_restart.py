@@ -1,69 +1,178 @@
-"""Restart of the particles: 0 -> T/2, stop, `startFrom latestTime`, one more
-fluid step, equals the uninterrupted run at that step, bit for bit.
+"""Restart: 0 -> T in one run equals 0 -> T/2, stop, `startFrom latestTime`,
+-> T, bit for bit (issue 4), for the particles and the fluid.
 
-Reference: determinism (issue 4). The particle restart state written in
-<time>/dem (restart.bin: the complete DEM state; beta.bin: the drag
-coefficients the fluid's last Ksl was built from) and the fields written
-with 17 digits let the restarted run take its first step exactly as the
-uninterrupted run: the DEM state (restart files compared byte by byte) and
-the mapped fields voidfraction, Ksl, Us (compared exactly).
+Reference: determinism. The uninterrupted run is the reference; every file
+the two runs write at T must be the same bytes: the fields (U, p_rgh, p,
+alpha.water, phi, voidfraction, Ksl, Us), uniform/time, the particle restart
+state <T>/dem/restart.bin and beta.bin (the drag coefficients the fluid's
+last Ksl was built from), and the particle series (VTP files and the
+.series index). Case: cases/particleDamBreak (2,030 beads, 20 x 20 cells),
+T = 0.02 s = 40 steps of 0.5 ms, or about 20 adjustable steps.
 
-NOT covered (issue 4 asks for it, it does not hold yet): 0 -> T vs
-0 -> T/2 -> T for the whole run. The fluid part does not restart exactly
-even without particles, and neither does OpenFOAM's own interIsoFoam:
-measured while writing this test on this case without its particles
-section, max |dU| = 6.644553e-6 m/s (of 0.21 m/s) one step after a restart,
-the same figure for demIsoFoam and interIsoFoam; the particles feel that
-difference from the second step on.
+What made the fluid restart inexact before, and what demIsoFoam does now
+(found while writing this test; figures on this case, 20 steps after the
+restart at 0.01 s, writePrecision 17):
+  - the initial CorrectPhi projected the phi read at the restart time again
+    (pcorr to 1e-10 against p_rgh's 1e-7): max |dphi| 3.8e-10 of 4.8e-5
+    m3/s, grown to max |dU| = 4.8e-6 m/s, max |dp_rgh| = 1.4e-3 Pa,
+    max |dalpha| = 8.6e-7. OpenFOAM's interIsoFoam does the same (same
+    figures) and is kept as the side-by-side reference below. demIsoFoam
+    now keeps a phi read from the start time (initCorrectPhi.H);
+  - phi.oldTime() was created only in the first pEqn of a restarted run,
+    after exchangeFields.H had projected phi onto d(eps)/dt, so ddtCorr saw
+    the new flux as the old one (with particles max |dU| = 5.5e-2 m/s after
+    20 steps). It is now held from the start (demIsoFoam.C);
+  - the time value restarted from the directory name (0.005 instead of the
+    0.00500000000000000097 the run reached), an ulp off in every later time
+    value (and so in the VTP files). restoreTimeValue.H continues from
+    uniform/time;
+  - the continuity error of the read phi was added to cumulativeContErr a
+    second time.
+Old-time fields need not be written: with Euler every old-time field at the
+start of a step is the field at the end of the previous one, which is what
+a restart reads (voidfraction.oldTime() is the mapping of the restarted
+particles, the same function of the same positions). Not covered here and
+not exact: CrankNicolson ddt (its ddt0 fields are not written), MULES with
+alphaApplyPrevCorr yes (the previous correction flux is not written; as
+interFoam), runs with turbulence models (not used by these cases).
+ascii with writePrecision 17 restarts exactly (17 significant digits
+identify a double); writeFormat binary does too (third variant). A case
+written with fewer digits does not.
 """
 
+import filecmp
 import os
 
 import numpy as np
+import pytest
 
 from conftest import CASES
 from foam_case import copy_case, read_internal_field, set_entry
 
 N_CELLS = 400  # cases/particleDamBreak: 20 x 20 x 1
+END = "0.02"
+HALF = "0.01"
+FIELDS = ("U", "p_rgh", "p", "alpha.water", "phi", "voidfraction", "Ksl", "Us")
 
 
-def _prepare(foam, case, end_time):
+def _prepare(foam, case, variant, particles=True):
     control = os.path.join(case, "system", "controlDict")
-    set_entry(control, "endTime", end_time)
-    # a fixed step: the step sequence must not depend on where the run stopped
-    set_entry(control, "adjustTimeStep", "no")
-    set_entry(control, "deltaT", "0.0005")
-    set_entry(control, "writeControl", "timeStep")
-    set_entry(control, "writeInterval", "1")
+    if variant == "adjustableStep":
+        # the case's own controls: maxCo 0.5, maxDeltaT 1 ms, writes hit T/2
+        set_entry(control, "writeControl", "adjustable")
+        set_entry(control, "writeInterval", HALF)
+    else:
+        set_entry(control, "adjustTimeStep", "no")
+        set_entry(control, "deltaT", "0.0005")
+        set_entry(control, "writeControl", "timeStep")
+        set_entry(control, "writeInterval", "20")
+    if variant == "binary":
+        set_entry(control, "writeFormat", "binary")
+    if not particles:
+        os.remove(os.path.join(case, "constant", "demProperties"))
     foam.restore0(case)
     foam.run(case, "blockMesh")
     foam.run(case, "setFields")
 
 
-def test_particle_restart_continues_bit_for_bit(foam, tmp_path):
+def _whole_and_halves(foam, tmp_path, variant, solver="demIsoFoam", particles=True):
     source = os.path.join(CASES, "particleDamBreak")
     whole = copy_case(source, str(tmp_path / "whole"))
     halves = copy_case(source, str(tmp_path / "halves"))
+    for case in (whole, halves):
+        _prepare(foam, case, variant, particles)
 
-    _prepare(foam, whole, "0.0105")
-    foam.run(whole, "demIsoFoam")
+    set_entry(os.path.join(whole, "system", "controlDict"), "endTime", END)
+    foam.run(whole, solver)
 
-    _prepare(foam, halves, "0.01")
-    foam.run(halves, "demIsoFoam")
-    set_entry(os.path.join(halves, "system", "controlDict"), "endTime", "0.0105")
-    log = foam.run(halves, "demIsoFoam")
-    assert "restart file" in log, "the second run must start from the particle restart"
+    control = os.path.join(halves, "system", "controlDict")
+    set_entry(control, "endTime", HALF)
+    foam.run(halves, solver)
+    assert os.path.isdir(os.path.join(halves, HALF)), "the first half must write T/2"
+    set_entry(control, "endTime", END)
+    log = foam.run(halves, solver)
+    return whole, halves, log
 
-    for name in ("restart.bin", "beta.bin"):
-        with open(os.path.join(whole, "0.0105", "dem", name), "rb") as a, \
-                open(os.path.join(halves, "0.0105", "dem", name), "rb") as b:
-            assert a.read() == b.read(), f"0.0105/dem/{name} differs"
 
-    for field in ("voidfraction", "Ksl", "Us"):
-        a = read_internal_field(os.path.join(whole, "0.0105", field), N_CELLS)
-        b = read_internal_field(os.path.join(halves, "0.0105", field), N_CELLS)
-        assert np.max(np.abs(a - b)) == 0.0, field
-        assert np.all(np.isfinite(a))
-    # the bed is mapped: the check above is not on a field of ones and zeros
-    eps = read_internal_field(os.path.join(whole, "0.0105", "voidfraction"), N_CELLS)
-    assert eps.min() < 0.7
+def _differing_files(a, b):
+    """Relative paths of files under a and b whose bytes differ (or exist in one only)."""
+    differing = []
+    compared = 0
+    for directory, _, names in os.walk(a):
+        for name in names:
+            path_a = os.path.join(directory, name)
+            relative = os.path.relpath(path_a, a)
+            path_b = os.path.join(b, relative)
+            compared += 1
+            if not os.path.isfile(path_b) or not filecmp.cmp(path_a, path_b, shallow=False):
+                differing.append(relative)
+    for directory, _, names in os.walk(b):
+        for name in names:
+            relative = os.path.relpath(os.path.join(directory, name), b)
+            if not os.path.isfile(os.path.join(a, relative)):
+                differing.append(relative)
+    return differing, compared
+
+
+@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary"])
+def test_restart_equals_the_uninterrupted_run(foam, tmp_path, variant):
+    whole, halves, log = _whole_and_halves(foam, tmp_path, variant)
+    assert "restart file" in log, "the second half must start from the particle restart"
+    assert "kept as the interrupted run left it" in log
+
+    differing, compared = _differing_files(os.path.join(whole, END), os.path.join(halves, END))
+    assert compared >= len(FIELDS) + 3, f"only {compared} files written at {END}"
+    for name in FIELDS + (os.path.join("dem", "restart.bin"), os.path.join("dem", "beta.bin"),
+                          os.path.join("uniform", "time")):
+        assert os.path.isfile(os.path.join(whole, END, name)), f"{END}/{name} not written"
+    assert not differing, f"{END}: these files differ between 0 -> T and 0 -> T/2 -> T: {differing}"
+
+    differing, compared = _differing_files(
+        os.path.join(whole, "particles"), os.path.join(halves, "particles")
+    )
+    assert compared == 4, "particles/: the .series and the VTP files of 0, T/2 and T"
+    assert not differing, f"particles/: {differing} differ"
+
+    if variant != "binary":
+        # the comparison is not one of trivial fields: the water moves, the bed is mapped
+        u = read_internal_field(os.path.join(whole, END, "U"), N_CELLS)
+        eps = read_internal_field(os.path.join(whole, END, "voidfraction"), N_CELLS)
+        assert np.max(np.linalg.norm(u, axis=1)) > 0.1
+        assert eps.min() < 0.7
+        assert np.all(np.isfinite(u))
+
+
+def _max_differences(whole, halves):
+    return {
+        field: float(np.max(np.abs(
+            read_internal_field(os.path.join(whole, END, field), N_CELLS)
+            - read_internal_field(os.path.join(halves, END, field), N_CELLS)
+        )))
+        for field in ("U", "p_rgh", "alpha.water")
+    }
+
+
+def test_fluid_restart_side_by_side_with_interIsoFoam(foam, tmp_path):
+    """The same comparison for the fluid alone (no demProperties), demIsoFoam
+    and OpenFOAM's interIsoFoam on the same case and steps. interIsoFoam
+    re-projects the phi it reads at the restart (its initCorrectPhi.H), so
+    its restart differs: measured max |dU| = 4.8e-6 m/s, |dp_rgh| = 1.4e-3
+    Pa, |dalpha| = 8.6e-7 at T; demIsoFoam's must be zero. The interIsoFoam
+    figure shows the comparison is sensitive to a one-step change of 4e-10
+    in phi."""
+    dem_whole, dem_halves, _ = _whole_and_halves(
+        foam, tmp_path / "demIsoFoam", "fixedStep", particles=False
+    )
+    iso_whole, iso_halves, _ = _whole_and_halves(
+        foam, tmp_path / "interIsoFoam", "fixedStep", solver="interIsoFoam", particles=False
+    )
+    dem = _max_differences(dem_whole, dem_halves)
+    iso = _max_differences(iso_whole, iso_halves)
+    print(f"restart max differences at T = {END} s: demIsoFoam {dem}, interIsoFoam {iso}")
+    assert dem == {"U": 0.0, "p_rgh": 0.0, "alpha.water": 0.0}, dem
+    assert iso["U"] > 1e-8 and iso["p_rgh"] > 1e-6, iso
+    # both ran the same flow: the uninterrupted runs agree to issue 2's 1e-6
+    # (tests/test_openfoam_side_by_side.py)
+    u_dem = read_internal_field(os.path.join(dem_whole, END, "U"), N_CELLS)
+    u_iso = read_internal_field(os.path.join(iso_whole, END, "U"), N_CELLS)
+    assert np.max(np.abs(u_dem - u_iso)) <= 1e-6

@@ -110,6 +110,7 @@ int main(int argc, char *argv[])
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
     #include "createTime.H"
+    #include "restoreTimeValue.H"
     #include "createMesh.H"
     #include "initContinuityErrs.H"
     #include "createPimpleControl.H"
@@ -118,6 +119,12 @@ int main(int argc, char *argv[])
     #include "initCorrectPhi.H"
     #include "interfaceForce.H"
     #include "createParticles.H"
+
+    // The old-time flux exists from the start: the first step changes phi
+    // (projected onto d(eps)/dt in exchangeFields.H) before ddtCorr asks for
+    // phi.oldTime(), which would then be created from the changed phi. In a
+    // run it is the previous step's phi; a restart must hold the same
+    phi.oldTime() == phi;
 
     // coupling off with particles: granular flow in the mesh's walls, no fluid solve
     const bool fluidSolve = !(demParticles && !demSettings.coupled());
