@@ -120,9 +120,15 @@ def test_misspelt_entry(foam, case):
          "Valid: 0 < voidFractionMin < 1"),
         ("coupling off;\ndemTimeStepFraction 0.8;\n", "'demTimeStepFraction' is 0.8",
          "Valid: 0 < demTimeStepFraction <= 0.5"),
+        ("coupling off;\nparticleWriteInterval 0;\n", "'particleWriteInterval' is 0",
+         "Valid: the particle output interval in s of simulated time, > 0 (leave the entry "
+         "out to write the particles at the fluid's write times)"),
+        ("coupling off;\nparticleWriteInterval -0.01;\n", "'particleWriteInterval' is -0.01",
+         "Valid: the particle output interval in s of simulated time, > 0"),
     ],
     ids=["coupling", "voidFractionModel", "smoothing-type", "smoothing-keyword",
-         "smoothing-length", "voidFractionMin", "demTimeStepFraction"],
+         "smoothing-length", "voidFractionMin", "demTimeStepFraction",
+         "particleWriteInterval-zero", "particleWriteInterval-negative"],
 )
 def test_unknown_choice_or_range(foam, case, body, entry, valid):
     write_dem_properties(case, body)
@@ -145,6 +151,7 @@ def test_settings_in_effect_are_printed(foam, case):
         "voidFractionMin      0.3",
         "smoothing            { type none; length 0; }",
         "demTimeStepFraction  0.2",
+        "particleWriteInterval (the fluid's write times)",
         "Interface capturing: isoAdvector",
         "voidfraction: read from file, min 0.45, max 1",
     ]:

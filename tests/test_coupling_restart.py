@@ -37,10 +37,13 @@ alphaApplyPrevCorr yes (the previous correction flux is not written; as
 interFoam), runs with turbulence models (not used by these cases).
 ascii with writePrecision 17 restarts exactly (17 significant digits
 identify a double); writeFormat binary does too (third variant). A case
-written with fewer digits does not.
+written with fewer digits does not. The fourth variant writes the particle
+series every 5 steps (particleWriteInterval) and the restart state only
+with the fluid's fields, and still restarts exactly.
 """
 
 import filecmp
+import json
 import os
 
 import numpy as np
@@ -52,6 +55,7 @@ from foam_case import copy_case, read_internal_field, set_entry
 N_CELLS = 400  # cases/particleDamBreak: 20 x 20 x 1
 END = "0.02"
 HALF = "0.01"
+PARTICLE_INTERVAL = "0.0025"
 FIELDS = ("U", "p_rgh", "p", "alpha.water", "phi", "voidfraction", "Ksl", "Us")
 
 
@@ -68,6 +72,10 @@ def _prepare(foam, case, variant, particles=True):
         set_entry(control, "writeInterval", "20")
     if variant == "binary":
         set_entry(control, "writeFormat", "binary")
+    if variant == "particleWriteInterval":
+        # particle VTP every 5 steps, restart state only with the fluid (every 20)
+        set_entry(os.path.join(case, "constant", "demProperties"), "particleWriteInterval",
+                  PARTICLE_INTERVAL)
     if not particles:
         os.remove(os.path.join(case, "constant", "demProperties"))
     foam.restore0(case)
@@ -114,7 +122,7 @@ def _differing_files(a, b):
     return differing, compared
 
 
-@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary"])
+@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary", "particleWriteInterval"])
 def test_restart_equals_the_uninterrupted_run(foam, tmp_path, variant):
     whole, halves, log = _whole_and_halves(foam, tmp_path, variant)
     assert "restart file" in log, "the second half must start from the particle restart"
@@ -130,8 +138,21 @@ def test_restart_equals_the_uninterrupted_run(foam, tmp_path, variant):
     differing, compared = _differing_files(
         os.path.join(whole, "particles"), os.path.join(halves, "particles")
     )
-    assert compared == 4, "particles/: the .series and the VTP files of 0, T/2 and T"
     assert not differing, f"particles/: {differing} differ"
+    with open(os.path.join(whole, "particles", "particles.vtp.series")) as handle:
+        times = [entry["time"] for entry in json.load(handle)["files"]]
+    if variant == "particleWriteInterval":
+        # every multiple of the interval, independent of the fluid's writes
+        expected = [k * float(PARTICLE_INTERVAL) for k in range(9)]
+    else:
+        expected = [0.0, float(HALF), float(END)]
+    assert compared == len(expected) + 1, f"particles/: {compared} files for the times {times}"
+    assert np.allclose(times, expected, rtol=0, atol=1e-12), times
+    # the restart state only at the fluid's write times
+    dem_dirs = sorted(os.path.relpath(d, whole) for d, _, names in os.walk(whole)
+                      if "restart.bin" in names)
+    assert sorted(dem_dirs, key=lambda d: float(d.split("/")[0])) == \
+        ["0/dem", f"{HALF}/dem", f"{END}/dem"], dem_dirs
 
     if variant != "binary":
         # the comparison is not one of trivial fields: the water moves, the bed is mapped

@@ -53,8 +53,10 @@ Description
     runs the DEM sub-steps with the fluid frozen, maps eps, Ksl and Us
     (exchangeFields.H), projects phi onto the new d(eps)/dt, then solves the
     interface and PIMPLE. `coupling off` with particles is granular flow in
-    the mesh's walls with no fluid solve. At each write time: particles/
-    (VTK PolyData + .series), <time>/dem/restart.bin; per step: a log line
+    the mesh's walls with no fluid solve. Output: particles/ (VTK PolyData
+    + .series) at each write time, or every particleWriteInterval seconds
+    when demProperties sets it; <time>/dem/restart.bin (and beta.bin) at
+    each write time; per step: a log line
     and postProcessing/dem/<startTime>/demStats.dat.
 
     Phases: constant/transportProperties with `phases (water air);` gives
@@ -85,6 +87,7 @@ Description
 #include "CorrectPhi.H"
 #include "zeroGradientFvPatchFields.H"
 
+#include <cmath>
 #include <cstdio>
 #include <chrono>
 #include <vector>
@@ -128,6 +131,17 @@ int main(int argc, char *argv[])
 
     // coupling off with particles: granular flow in the mesh's walls, no fluid solve
     const bool fluidSolve = !(demParticles && !demSettings.coupled());
+
+    // Particle output times: multiples of particleWriteInterval (0: the
+    // fluid's write times); the start time's were written at start-up
+    const scalar particleWriteInterval = demSettings.particleWriteInterval();
+    scalar particleWriteIndex =
+        particleWriteInterval > 0
+      ? std::floor
+        (
+            (runTime.value() + 0.5*runTime.deltaTValue())/particleWriteInterval
+        )
+      : 0;
     dem::StepReport demReport{};
 
     turbulence->validate();
@@ -223,19 +237,44 @@ int main(int argc, char *argv[])
                 << ' ' << demReport.void_fraction_min
                 << ' ' << demReport.void_fraction_max << endl;
 
-            if (runTime.writeTime())
+            // The VTP series at the particle output times (particleWriteInterval,
+            // default the fluid's write times); the restart state always with
+            // the fluid's fields, so `startFrom latestTime` finds it
+            bool writeParticles = runTime.writeTime();
+            if (particleWriteInterval > 0)
             {
+                const scalar index = std::floor
+                (
+                    (runTime.value() + 0.5*runTime.deltaTValue())
+                   /particleWriteInterval
+                );
+                writeParticles = index > particleWriteIndex;
+                if (writeParticles)
+                {
+                    particleWriteIndex = index;
+                }
+            }
+
+            if (writeParticles || runTime.writeTime())
+            {
+                const std::string seriesDir
+                (
+                    writeParticles ? runTime.path()/"particles" : fileName()
+                );
+                const std::string restartFile
+                (
+                    runTime.writeTime()
+                  ? runTime.timePath()/"dem"/"restart.bin"
+                  : fileName()
+                );
                 try
                 {
                     const demBridge::fpTrapGuard guard;
                     coupling->write_output
                     (
                         runTime.value(),
-                        rust::Str(std::string(runTime.path()/"particles").c_str()),
-                        rust::Str
-                        (
-                            std::string(runTime.timePath()/"dem"/"restart.bin").c_str()
-                        )
+                        rust::Str(seriesDir.c_str()),
+                        rust::Str(restartFile.c_str())
                     );
                 }
                 catch (const rust::Error& error)

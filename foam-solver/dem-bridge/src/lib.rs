@@ -240,8 +240,9 @@ pub mod ffi {
             force_density: &mut [f64],
         ) -> Result<StepReport>;
 
-        /// Writes the particles at `time` (s): the next `.vtp` of `<series_dir>/particles.vtp.series`,
-        /// and the restart state to `restart_file` (directories are created).
+        /// Writes the particles at `time` (s): the next `.vtp` of `<series_dir>/particles.vtp.series`
+        /// (skipped when `series_dir` is empty), and the restart state to `restart_file` (skipped
+        /// when empty; directories are created).
         fn write_output(self: &mut Coupling, time: f64, series_dir: &str, restart_file: &str) -> Result<()>;
 
         /// The settings of the particle side in effect, one per line, for the start-up log.

@@ -429,6 +429,28 @@ impl Coupling {
         let Some(state) = self.particles.as_ref() else {
             return Ok(());
         };
+        if !series_dir.is_empty() {
+            Self::write_frame(state, time, series_dir)?;
+        }
+        if restart_file.is_empty() {
+            return Ok(());
+        }
+        let restart = Path::new(restart_file);
+        if let Some(directory) = restart.parent() {
+            std::fs::create_dir_all(directory).map_err(bridge(restart_file))?;
+        }
+        state.simulation.save_restart(restart).map_err(bridge("particle restart"))?;
+        // The beta the fluid's last Ksl was built from; the next step's particle drag needs it
+        // (see the module doc), so a restarted run continues bit for bit.
+        if let Some((_, beta)) = &state.last {
+            let bytes: Vec<u8> = beta.iter().flat_map(|b| b.to_le_bytes()).collect();
+            std::fs::write(restart.with_file_name("beta.bin"), bytes).map_err(bridge(restart_file))?;
+        }
+        Ok(())
+    }
+
+    /// The next `.vtp` of `<series_dir>/particles.vtp.series`.
+    fn write_frame(state: &ParticleState, time: f64, series_dir: &str) -> Result<(), BridgeError> {
         let store = state.simulation.particles();
         let diameters: Vec<f64> = store.radius.iter().map(|r| 2.0 * r).collect();
         let frame = ParticleFrame {
@@ -444,17 +466,6 @@ impl Coupling {
         };
         let mut series = VtpSeries::open(Path::new(series_dir), "particles").map_err(bridge("particle output"))?;
         series.write(&frame).map_err(bridge("particle output"))?;
-        let restart = Path::new(restart_file);
-        if let Some(directory) = restart.parent() {
-            std::fs::create_dir_all(directory).map_err(bridge(restart_file))?;
-        }
-        state.simulation.save_restart(restart).map_err(bridge("particle restart"))?;
-        // The beta the fluid's last Ksl was built from; the next step's particle drag needs it
-        // (see the module doc), so a restarted run continues bit for bit.
-        if let Some((_, beta)) = &state.last {
-            let bytes: Vec<u8> = beta.iter().flat_map(|b| b.to_le_bytes()).collect();
-            std::fs::write(restart.with_file_name("beta.bin"), bytes).map_err(bridge(restart_file))?;
-        }
         Ok(())
     }
 

@@ -133,6 +133,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
     smoothingType_("none"),
     smoothingLength_(0),
     demTimeStepFraction_(0.2),
+    particleWriteInterval_(0),
     hasParticles_(false)
 {
     IOobject io
@@ -163,6 +164,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
             "smoothing",
             "demTimeStepFraction",
             "particles",
+            "particleWriteInterval",
             // the particle side, read in createParticles.H
             "materials",
             "particleWalls",
@@ -278,6 +280,22 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
         true,
         "0 < demTimeStepFraction <= 0.5 (chi of eq. 17; 0.1..0.5 usual)"
     );
+
+    if (dict.found("particleWriteInterval", keyType::LITERAL))
+    {
+        particleWriteInterval_ = readBounded
+        (
+            dict,
+            "particleWriteInterval",
+            0,
+            0,
+            GREAT,
+            false,
+            "the particle output interval in s of simulated time, > 0"
+            " (leave the entry out to write the particles at the fluid's"
+            " write times)"
+        );
+    }
 }
 
 
@@ -293,6 +311,16 @@ void Foam::demProperties::print(Ostream& os) const
         << "    smoothing            { type " << smoothingType_
         << "; length " << smoothingLength_ << "; }" << nl
         << "    demTimeStepFraction  " << demTimeStepFraction_ << nl
+        << "    particleWriteInterval ";
+    if (particleWriteInterval_ > 0)
+    {
+        os  << particleWriteInterval_ << " s" << nl;
+    }
+    else
+    {
+        os  << "(the fluid's write times)" << nl;
+    }
+    os
         << "    particles            "
         << (hasParticles_ ? "section present (settings below)" : "none")
         << nl;

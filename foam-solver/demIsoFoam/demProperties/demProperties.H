@@ -32,6 +32,7 @@ Usage
         length          7.5e-3;     // lambda (m), > 0 for diffusion
     }
     demTimeStepFraction 0.2;        // chi of eq. 17, 0 < value <= 0.5
+    particleWriteInterval 0.01;     // s; VTP output (default: fluid write times)
     particles { ... }               // issue 4; accepted, not read yet
     \endverbatim
 
@@ -43,7 +44,14 @@ Usage
         smoothing/type      | none, diffusion                  | none
         smoothing/length    | smoothing length lambda (m)      | 0
         demTimeStepFraction | dt_DEM/dt_Rayleigh (eq. 17)      | 0.2
+        particleWriteInterval | particle VTP output interval (s) | fluid write times
     \endtable
+
+    particleWriteInterval: the particles are written to particles/ (VTK
+    PolyData + .series) whenever the simulated time passes a multiple of it,
+    at the end of that fluid step; without it, at the fluid's write times.
+    The particle restart state (<time>/dem) is written at the fluid's write
+    times whatever this is, so a restart always finds it.
 
     voidFractionMin 0.3 lies below random close packing (eps about 0.36), so
     it only acts on cells over-filled by the mapping.
@@ -85,6 +93,9 @@ class demProperties
         word smoothingType_;
         scalar smoothingLength_;
         scalar demTimeStepFraction_;
+
+        //- Particle VTP output interval (s); 0: at the fluid's write times
+        scalar particleWriteInterval_;
 
         //- True when the file has a particles section (read from issue 4)
         bool hasParticles_;
@@ -150,6 +161,9 @@ public:
         scalar smoothingLength() const { return smoothingLength_; }
 
         scalar demTimeStepFraction() const { return demTimeStepFraction_; }
+
+        //- Particle VTP output interval (s); 0: at the fluid's write times
+        scalar particleWriteInterval() const { return particleWriteInterval_; }
 
         //- Print every setting in effect, defaults included
         void print(Ostream& os) const;
