@@ -42,6 +42,14 @@ Figures (this machine, shared by four jobs; demIsoFoam CPU seconds):
   (b) mean dp 307.1 Pa, buoyant weight 320.9 Pa: 0.957; the gas leaves
       16.47 Pa of it, the distributor carries 16.46 Pa (92 s, one run for
       b1 and b2). (b2) is marked xfail with that figure: NOT MET.
+Variants run while writing this test (same analysis, 0.3 - 0.8 s):
+  bottom rows 0.5 mm instead of 1 mm: 0.972, distributor 3.6 % (129 s);
+  column 60 mm wide, 4,500 beads: 0.960, distributor 4.0 % (194 s);
+  uniform 3 mm rows: 0.91 (the first row's missing drag, see cases/README.md).
+  Di Felice instead of Gidaspow in (a): 137.7 Pa = 0.785 of Ergun (Di Felice's
+  own model-A value for that bed, 149 Pa, is 15 % below Ergun's).
+So the weight the gas does not carry rests on the distributor: a layer of
+beads at the inlet that stays packed (fewer with finer inlet rows).
 """
 
 import json
@@ -151,8 +159,9 @@ def time_average(time, values, start, end):
 
 def distributor_load(frame):
     """Elastic (Hertz) force of the inlet wall on the particles touching it,
-    N: sum of 4/3 E* sqrt(r) delta^1.5 over delta = r - y > 0 (the damping
-    part averages out in a resting bed; the wall is frictionless)."""
+    N: sum of 4/3 E* sqrt(r) delta^1.5 over delta = r - y > 0. The damping
+    part is left out (zero in a resting bed, small over impacts of
+    restitution 0.9); the wall is frictionless."""
     radius = frame["diameter"] / 2
     overlap = radius - frame["Points"][:, 1]
     touching = overlap > 0
@@ -341,9 +350,10 @@ def test_fluidized_bed_weight_not_carried_by_the_gas_is_on_the_distributor(fluid
 @pytest.mark.xfail(
     reason="measured 0.957 of the buoyant weight (307.1 Pa of 320.9 Pa over 0.3-0.8 s; 0.965 in an "
     "earlier run with 0.1 s output): the distributor carries 5.1 % of the weight (16.5 Pa, from the "
-    "DEM overlaps, test b1: the momentum balance closes). Slugs of this 30 mm column land on it, and "
+    "DEM overlaps, test b1: the momentum balance closes). A layer of beads at the inlet stays packed: "
     "the first cell row above the inlet gets about half its drag and pressure-gradient force (the "
-    "inlet face's fixedFluxPressure gradient holds no drag; cases/README.md, fluidizedBed)",
+    "inlet face's fixedFluxPressure gradient holds no drag; cases/README.md, fluidizedBed); 0.5 mm "
+    "inlet rows give 0.972, a 60 mm column 0.960",
     strict=False,
 )
 def test_fluidized_bed_pressure_drop_equals_bed_weight(fluidized):
