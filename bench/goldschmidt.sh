@@ -1,0 +1,18 @@
+#!/bin/bash
+# Goldschmidt benchmark: OpenFOAM's DPMFoam on its own lagrangian/DPMFoam/Goldschmidt tutorial
+# against demIsoFoam on cases/goldschmidt (the same bed, mesh, gas and inlet), in one invocation
+# (details: bench/goldschmidt.py). Needs a built solver (./Allrun --build-only) and the
+# openfoam-examples package. Options:
+#   --interval T   simulated seconds of the speed comparison (default 0.01)
+#   --physics      both over the first 0.05 s: speed and the pressure drop over the bed, RMS
+#                  difference relative to DPMFoam's mean (goal 10 %); DPMFoam takes ~12 min idle
+#   --long [T]     demIsoFoam alone over T s (default 1): time-averaged pressure drop after 0.3 s
+#                  against the bed weight per area (goal 10 %), and the walls' share of the weight
+#   --threads N    rayon threads of demIsoFoam (default 1, like DPMFoam's single core)
+#   --work DIR     scratch directory (default a new one under /tmp), --keep to keep it
+set -euo pipefail
+here=$(cd "${0%/*}" && pwd -P)
+[ -f "$here/../build/env.sh" ] || { echo "bench/goldschmidt.sh: run ./Allrun --build-only first" 1>&2; exit 1; }
+# shellcheck disable=SC1091
+. "$here/../build/env.sh"
+exec /usr/bin/python3 "$here/goldschmidt.py" "$@"
