@@ -163,6 +163,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("memory_bytes_per_particle {:.1}", simulation.memory_bytes_per_particle());
     println!("neighbour_builds {}", simulation.neighbour_builds());
     println!("max_overlap_ratio {:.4e}", simulation.max_overlap_ratio());
+    // CRC-32 of every particle's id, position, velocity and angular velocity in id order: two
+    // builds that print the same value computed the same bits (used to check that an
+    // optimisation changed no result).
+    let store = simulation.particles();
+    let mut order: Vec<usize> = (0..store.len()).collect();
+    order.sort_unstable_by_key(|&k| store.id[k]);
+    let mut hasher = crc32fast::Hasher::new();
+    for k in order {
+        hasher.update(&store.id[k].to_le_bytes());
+        for v in [store.position[k], store.velocity[k], store.angular_velocity[k]] {
+            for x in v.iter() {
+                hasher.update(&x.to_le_bytes());
+            }
+        }
+    }
+    println!("state_crc32 {:08x}", hasher.finalize());
     if let Some(peak) = peak_resident_bytes() {
         println!("peak_resident_bytes_per_particle {:.1}", peak as f64 / simulation.particle_count() as f64);
     }

@@ -4,4 +4,4 @@
 pub mod time_step;
 mod verlet;
 
-pub use verlet::{half_kick, kick_drift, use_threads, DriftReport};
+pub use verlet::{half_kick, kick_and_predict_range, kick_drift, kick_drift_range, use_threads, DriftInputs, DriftReport};

@@ -79,6 +79,144 @@ pub fn half_kick(store: &mut ParticleStore, half_dt: f64, gravity: Vector3<f64>)
         .fold(true, |a, b| a && b)
 }
 
+impl DriftReport {
+    /// The report of no particle (combine with others).
+    pub fn start() -> Self {
+        Self { max_displacement_squared: 0.0, all_finite: true }
+    }
+
+    /// The report of two particle sets together.
+    pub fn combine(a: Self, b: Self) -> Self {
+        Self {
+            max_displacement_squared: a.max_displacement_squared.max(b.max_displacement_squared),
+            all_finite: a.all_finite && b.all_finite,
+        }
+    }
+}
+
+/// Read-only per-particle inputs of [`kick_drift_range`] (all the same length as the range).
+pub struct DriftInputs<'a> {
+    /// Forces of the last evaluation, N.
+    pub force: &'a [Vector3<f64>],
+    /// Torques of the last evaluation, N m.
+    pub torque: &'a [Vector3<f64>],
+    /// Masses, kg.
+    pub mass: &'a [f64],
+    /// Moments of inertia, kg m^2.
+    pub inertia: &'a [f64],
+    /// Positions of the last neighbour build, m.
+    pub reference: &'a [[f32; 3]],
+}
+
+/// Half kick and drift of one range of particles (`x`, `v`, `w` and the inputs are the same
+/// range): v += half_dt (F/m + g), w += half_dt T/I, x += dt v. The one implementation of the
+/// first half of a step, used by [`kick_drift`] and by the force pass that fuses it in.
+#[inline]
+pub fn kick_drift_range(
+    x: &mut [Vector3<f64>],
+    v: &mut [Vector3<f64>],
+    w: &mut [Vector3<f64>],
+    inputs: &DriftInputs,
+    half_dt: f64,
+    dt: f64,
+    gravity: Vector3<f64>,
+) -> DriftReport {
+    let dv = gravity * half_dt;
+    let mut max_d2 = 0.0f64;
+    let mut finite = true;
+    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let n = x.len();
+    let (v, w, force, torque, mass, inertia, reference) =
+        (&mut v[..n], &mut w[..n], &force[..n], &torque[..n], &mass[..n], &inertia[..n], &reference[..n]);
+    for k in 0..n {
+        let (per_mass, per_inertia) = two_quotients(half_dt, mass[k], inertia[k]);
+        let vi = v[k] + force[k] * per_mass + dv;
+        let wi = w[k] + torque[k] * per_inertia;
+        v[k] = vi;
+        w[k] = wi;
+        let xi = x[k] + vi * dt;
+        x[k] = xi;
+        let d2 = displacement_squared(&xi, &reference[k]);
+        finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
+        max_d2 = max_d2.max(d2);
+    }
+    DriftReport { max_displacement_squared: max_d2, all_finite: finite }
+}
+
+/// `(a / b, a / c)`, both divisions in one packed instruction where SSE2 is available (the
+/// divider is the slowest unit in the loops above; a packed division is correctly rounded like
+/// a scalar one, so the bits are the same).
+#[inline(always)]
+fn two_quotients(a: f64, b: f64, c: f64) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe {
+            let q = _mm_div_pd(_mm_set1_pd(a), _mm_set_pd(c, b));
+            (_mm_cvtsd_f64(q), _mm_cvtsd_f64(_mm_unpackhi_pd(q, q)))
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        (a / b, a / c)
+    }
+}
+
+/// Squared distance of a position from its neighbour-build reference, m^2.
+#[inline(always)]
+fn displacement_squared(x: &Vector3<f64>, r: &[f32; 3]) -> f64 {
+    let d = Vector3::new(x.x - r[0] as f64, x.y - r[1] as f64, x.z - r[2] as f64);
+    d.norm_squared()
+}
+
+/// The final half kick of a step for one range (v += half_dt (F/m + g), w += half_dt T/I, the
+/// same arithmetic as [`half_kick`]), and the report the next step's [`kick_drift_range`] will
+/// give for these particles if nothing changes in between: the same operations on the same
+/// values (the force does not change between the two half kicks), so the same bits. The step
+/// loop uses it to know, before the next step, that its drift cannot trigger a neighbour
+/// rebuild, and then fuses that drift into the force pass. The first value is false if a
+/// kicked velocity is not finite.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn kick_and_predict_range(
+    x: &[Vector3<f64>],
+    v: &mut [Vector3<f64>],
+    w: &mut [Vector3<f64>],
+    inputs: &DriftInputs,
+    half_dt: f64,
+    dt: f64,
+    gravity: Vector3<f64>,
+) -> (bool, DriftReport) {
+    let dv = gravity * half_dt;
+    let mut finite = true;
+    let mut max_d2 = 0.0f64;
+    let mut next_finite = true;
+    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let n = v.len();
+    let (x, w, force, torque, mass, inertia, reference) =
+        (&x[..n], &mut w[..n], &force[..n], &torque[..n], &mass[..n], &inertia[..n], &reference[..n]);
+    for k in 0..n {
+        let (per_mass, per_inertia) = two_quotients(half_dt, mass[k], inertia[k]);
+        let kick_v = force[k] * per_mass;
+        let kick_w = torque[k] * per_inertia;
+        let vk = v[k] + kick_v + dv;
+        let wk = w[k] + kick_w;
+        v[k] = vk;
+        w[k] = wk;
+        // A sum is finite only if every term is; a tree of sums keeps the loop free of a
+        // floating-point dependency chain.
+        finite &= ((vk.x + vk.y) + (vk.z + wk.x) + (wk.y + wk.z)).is_finite();
+        let vi = vk + kick_v + dv;
+        let wi = wk + kick_w;
+        let xi = x[k] + vi * dt;
+        let d2 = displacement_squared(&xi, &reference[k]);
+        next_finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
+        max_d2 = max_d2.max(d2);
+    }
+    (finite, DriftReport { max_displacement_squared: max_d2, all_finite: next_finite })
+}
+
 /// The first half of a step: `half_kick` followed by the drift x += dt v, in one pass. Measures
 /// the displacement from `reference` (the positions of the last neighbour build) and whether the
 /// state is finite.
@@ -91,32 +229,19 @@ pub fn kick_drift(
 ) -> DriftReport {
     let ParticleStore { position, velocity, angular_velocity, mass, inertia, force, torque, .. } = store;
     let (mass, inertia, force, torque) = (&mass[..], &inertia[..], &force[..], &torque[..]);
-    let dv = gravity * half_dt;
     let chunk_step = |chunk: usize, x: &mut [Vector3<f64>], v: &mut [Vector3<f64>], w: &mut [Vector3<f64>]| -> DriftReport {
-        let base = chunk * CHUNK;
-        let mut max_d2 = 0.0f64;
-        let mut finite = true;
-        for k in 0..x.len() {
-            let i = base + k;
-            let vi = v[k] + force[i] * (half_dt / mass[i]) + dv;
-            let wi = w[k] + torque[i] * (half_dt / inertia[i]);
-            v[k] = vi;
-            w[k] = wi;
-            let xi = x[k] + vi * dt;
-            x[k] = xi;
-            let r = reference[i];
-            let d = Vector3::new(xi.x - r[0] as f64, xi.y - r[1] as f64, xi.z - r[2] as f64);
-            let d2 = d.norm_squared();
-            finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
-            max_d2 = max_d2.max(d2);
-        }
-        DriftReport { max_displacement_squared: max_d2, all_finite: finite }
+        let range = chunk * CHUNK..chunk * CHUNK + x.len();
+        let inputs = DriftInputs {
+            force: &force[range.clone()],
+            torque: &torque[range.clone()],
+            mass: &mass[range.clone()],
+            inertia: &inertia[range.clone()],
+            reference: &reference[range],
+        };
+        kick_drift_range(x, v, w, &inputs, half_dt, dt, gravity)
     };
-    let combine = |a: DriftReport, b: DriftReport| DriftReport {
-        max_displacement_squared: a.max_displacement_squared.max(b.max_displacement_squared),
-        all_finite: a.all_finite && b.all_finite,
-    };
-    let start = DriftReport { max_displacement_squared: 0.0, all_finite: true };
+    let start = DriftReport::start();
+    let combine = DriftReport::combine;
     #[cfg(feature = "parallel")]
     if use_threads() {
         return position

@@ -19,6 +19,8 @@ impl Simulation {
     /// Mutable particle state, for the coupling (external forces) and tools. Changing positions
     /// by more than half the skin without [`Simulation::rebuild_neighbour_lists`] loses contacts.
     pub fn particles_mut(&mut self) -> &mut ParticleStore {
+        // The prediction of the next drift assumed the state stays as the step left it.
+        self.next_drift = None;
         &mut self.store
     }
 
@@ -76,6 +78,10 @@ impl Simulation {
                 value: format!("{dt}"),
                 valid: format!("must be a finite number > 0 s (Rayleigh time {:.4e} s)", self.rayleigh_time),
             });
+        }
+        if dt != self.dt {
+            // The prediction of the next drift used the old step.
+            self.next_drift = None;
         }
         self.dt = dt;
         Ok(())

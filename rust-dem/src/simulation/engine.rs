@@ -1,17 +1,20 @@
 //! The DEM step loop: [`Simulation`] owns the particles, walls, contact law and neighbour lists
 //! and advances them with velocity Verlet.
 //!
-//! One step: half kick and drift in one pass (walls move too), neighbour rebuild if some particle
-//! or wall moved more than half the skin, contact forces (particle pairs over the half list with
-//! exact Newton's third law, then walls) in two phases of chunk tasks, the final half kick of each
-//! chunk inside the second phase as soon as its forces are complete, stability checks.
+//! One step: half kick and drift (walls move too), neighbour rebuild if some particle or wall
+//! moved more than half the skin, contact forces (particle pairs over the half list with exact
+//! Newton's third law, then walls) in chunk tasks, the final half kick of each chunk as soon as
+//! its forces are complete, stability checks. When the last step's final kick has shown that
+//! this step's drift triggers no rebuild (it computes exactly what the drift will find), the
+//! drift runs inside the force pass, chunk by chunk, instead of in a pass of its own.
 //!
 //! Parallel force pass without atomics: phase 0 runs the even chunks, phase 1 the odd ones; a
-//! task owns (as disjoint `&mut` slices, so the compiler checks it) the force, torque and
-//! velocity entries of its chunk and the next one, which hold every partner of its pairs (see
-//! [`crate::neighbour`]). The split depends only on the particles, never on the thread count. Forces are summed in an order fixed by the
-//! storage order and the chunking, which depends only on the particles, so a run gives the same
-//! bits with any number of threads and from run to run.
+//! task owns (as disjoint `&mut` slices, so the compiler checks it) the position, force, torque
+//! and velocity entries of its chunk and the next one, which hold every partner of its pairs
+//! (see [`crate::neighbour`]). The split depends only on the particles, never on the thread
+//! count. Forces are summed in an order fixed by the storage order and the chunking (each
+//! even task before its odd neighbours), so a run gives the same bits with any number of
+//! threads, from run to run, and with or without the fused drift.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -26,9 +29,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::kick_drift;
-#[cfg(feature = "parallel")]
-use crate::integrate::use_threads;
+use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, use_threads, DriftInputs, DriftReport};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -55,6 +56,11 @@ pub struct Simulation {
     pub(crate) near_wall: Vec<u64>,
     /// Largest distance any wall has moved since the last neighbour build, m.
     pub(crate) wall_travel: f64,
+    /// What the next step's first half kick and drift will report, computed by the last
+    /// step's final half kick from the same values; `None` when unknown or when anything may
+    /// have changed since (every `&mut` access other than [`Simulation::step`] clears it).
+    #[serde(skip)]
+    pub(crate) next_drift: Option<DriftReport>,
     #[serde(skip)]
     pub(crate) stage_times: StageTimes,
 }
@@ -70,12 +76,21 @@ pub struct StageTimes {
     pub forces: f64,
 }
 
-/// One task of a force phase: a chunk and the mutable data it may write.
+/// One chunk task of the force pass: a chunk and the data it may write (its own chunk and the
+/// next one; all slices start at particle `base`).
 struct ChunkTask<'a> {
     chunk: usize,
-    /// Only the final half kick of chunk 0 (which no phase-1 task covers).
+    /// Only the final half kick of chunk 0 (which no odd task covers).
     kick_only: bool,
+    /// First half kick and drift of the range before its forces (even tasks of a fused step).
+    drift: bool,
+    /// Set the range's force/torque to the external values (or zero) first (even tasks; their
+    /// ranges cover every particle exactly once).
+    reset: bool,
+    /// Final half kick of the range after its forces (odd tasks).
+    kick: bool,
     base: usize,
+    position: &'a mut [Vector3<f64>],
     velocity: &'a mut [Vector3<f64>],
     angular_velocity: &'a mut [Vector3<f64>],
     force: &'a mut [Vector3<f64>],
@@ -84,10 +99,264 @@ struct ChunkTask<'a> {
     rolling: &'a mut [Vector3<f64>],
     wall_old: &'a [WallHistoryEntry],
     wall_new: &'a mut Vec<WallHistoryEntry>,
-    /// Phase 0 tasks first set their force/torque range to the external values (or zero); the
-    /// phase-0 ranges cover every particle exactly once.
     external_force: &'a [Vector3<f64>],
     external_torque: &'a [Vector3<f64>],
+}
+
+/// What the tasks of a force pass found, combined in an order-independent way.
+#[derive(Clone, Copy)]
+struct TaskResult {
+    record: OverlapRecord,
+    finite: bool,
+    /// Report of the drifts fused into the pass.
+    drift: DriftReport,
+    /// Prediction of the next step's drift.
+    next_drift: DriftReport,
+}
+
+impl Default for TaskResult {
+    fn default() -> Self {
+        Self { record: OverlapRecord::default(), finite: true, drift: DriftReport::start(), next_drift: DriftReport::start() }
+    }
+}
+
+impl TaskResult {
+    fn combine(self, other: Self) -> Self {
+        Self {
+            record: self.record.max(other.record),
+            finite: self.finite && other.finite,
+            drift: DriftReport::combine(self.drift, other.drift),
+            next_drift: DriftReport::combine(self.next_drift, other.next_drift),
+        }
+    }
+}
+
+/// Read-only inputs shared by the tasks of a force pass.
+struct TaskContext<'a> {
+    pair_pass: &'a PairPass<'a>,
+    wall_pass: &'a WallPass<'a>,
+    chunk_start: &'a [u32],
+    mass: &'a [f64],
+    inertia: &'a [f64],
+    reference: &'a [[f32; 3]],
+    /// `(half_dt, gravity)` of the final half kick, if any.
+    kick: Option<(f64, Vector3<f64>)>,
+    gravity: Vector3<f64>,
+    dt: f64,
+}
+
+impl TaskContext<'_> {
+    fn run(&self, task: ChunkTask) -> TaskResult {
+        let mut result = TaskResult::default();
+        let range = task.base..task.base + task.force.len();
+        if task.drift {
+            let drift_inputs = DriftInputs {
+                force: task.force,
+                torque: task.torque,
+                mass: &self.mass[range.clone()],
+                inertia: &self.inertia[range.clone()],
+                reference: &self.reference[range.clone()],
+            };
+            result.drift = kick_drift_range(
+                task.position,
+                task.velocity,
+                task.angular_velocity,
+                &drift_inputs,
+                0.5 * self.dt,
+                self.dt,
+                self.gravity,
+            );
+        }
+        if !task.kick_only {
+            if task.reset {
+                reset_forces(task.force, task.external_force);
+                reset_forces(task.torque, task.external_torque);
+            }
+            let owners = self.chunk_start[task.chunk] as usize..self.chunk_start[task.chunk + 1] as usize;
+            let pairs = self.pair_pass.run(
+                owners.clone(),
+                task.base,
+                task.position,
+                task.velocity,
+                task.angular_velocity,
+                task.force,
+                task.torque,
+                task.tangential,
+                task.rolling,
+            );
+            let walls = self.wall_pass.run(
+                owners,
+                task.base,
+                task.position,
+                task.velocity,
+                task.angular_velocity,
+                task.force,
+                task.torque,
+                task.wall_old,
+                task.wall_new,
+            );
+            result.record = pairs.max(walls);
+        }
+        if let (true, Some((half_dt, gravity))) = (task.kick || task.kick_only, self.kick) {
+            let kick_inputs = DriftInputs {
+                force: task.force,
+                torque: task.torque,
+                mass: &self.mass[range.clone()],
+                inertia: &self.inertia[range.clone()],
+                reference: &self.reference[range],
+            };
+            let (finite, next) = kick_and_predict_range(
+                task.position,
+                task.velocity,
+                task.angular_velocity,
+                &kick_inputs,
+                half_dt,
+                self.dt,
+                gravity,
+            );
+            result.finite = finite;
+            result.next_drift = next;
+        }
+        result
+    }
+}
+
+/// Runs the tasks of one phase (in parallel when the pool has several threads).
+fn run_tasks(context: &TaskContext, tasks: Vec<ChunkTask>) -> TaskResult {
+    #[cfg(feature = "parallel")]
+    if use_threads() {
+        return tasks.into_par_iter().map(|t| context.run(t)).reduce(TaskResult::default, TaskResult::combine);
+    }
+    tasks.into_iter().map(|t| context.run(t)).fold(TaskResult::default(), TaskResult::combine)
+}
+
+/// Splits the mutable arrays into the tasks of `phase` (0: even chunks, 1: odd chunks and the
+/// kick of chunk 0) as disjoint slices, so the compiler checks that no two tasks of a phase
+/// write the same particle.
+#[allow(clippy::too_many_arguments)]
+fn split_tasks<'a>(
+    phase: usize,
+    chunk_start: &[u32],
+    offsets: &[u32],
+    drift: bool,
+    position: &'a mut [Vector3<f64>],
+    velocity: &'a mut [Vector3<f64>],
+    angular_velocity: &'a mut [Vector3<f64>],
+    force: &'a mut [Vector3<f64>],
+    torque: &'a mut [Vector3<f64>],
+    tangential: &'a mut [Vector3<f64>],
+    rolling: &'a mut [Vector3<f64>],
+    wall_history: &'a [Vec<WallHistoryEntry>],
+    wall_history_next: &'a mut [Vec<WallHistoryEntry>],
+    unused_wall_history: &'a mut Vec<WallHistoryEntry>,
+    external_force: &'a [Vector3<f64>],
+    external_torque: &'a [Vector3<f64>],
+) -> Vec<ChunkTask<'a>> {
+    let chunks = chunk_start.len() - 1;
+    let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 2);
+    let mut position_rest = position;
+    let mut force_rest = force;
+    let mut torque_rest = torque;
+    let mut velocity_rest = velocity;
+    let mut angular_rest = angular_velocity;
+    let mut consumed = 0usize;
+    if phase == 1 {
+        // Chunk 0 is complete after phase 0; give it its own kick-only task.
+        let end = chunk_start[1] as usize;
+        let (x, rest) = position_rest.split_at_mut(end);
+        position_rest = rest;
+        let (f, rest) = force_rest.split_at_mut(end);
+        force_rest = rest;
+        let (t, rest) = torque_rest.split_at_mut(end);
+        torque_rest = rest;
+        let (v, rest) = velocity_rest.split_at_mut(end);
+        velocity_rest = rest;
+        let (w, rest) = angular_rest.split_at_mut(end);
+        angular_rest = rest;
+        consumed = end;
+        tasks.push(ChunkTask {
+            chunk: 0,
+            kick_only: true,
+            drift: false,
+            reset: false,
+            kick: true,
+            base: 0,
+            position: x,
+            velocity: v,
+            angular_velocity: w,
+            force: f,
+            torque: t,
+            tangential: &mut [],
+            rolling: &mut [],
+            wall_old: &[],
+            wall_new: unused_wall_history,
+            external_force: &[],
+            external_torque: &[],
+        });
+    }
+    let keep_rolling = !rolling.is_empty();
+    let mut tangential_rest = tangential;
+    let mut rolling_rest = rolling;
+    let mut consumed_pairs = 0usize;
+    let mut wall_new_iter = wall_history_next.iter_mut().enumerate().skip(phase);
+    for chunk in (phase..chunks).step_by(2) {
+        let start = chunk_start[chunk] as usize;
+        let end = chunk_start[(chunk + 2).min(chunks)] as usize;
+        let take = |rest: &mut &'a mut [Vector3<f64>]| -> &'a mut [Vector3<f64>] {
+            let (_, after) = std::mem::take(rest).split_at_mut(start - consumed);
+            let (mine, after) = after.split_at_mut(end - start);
+            *rest = after;
+            mine
+        };
+        let x = take(&mut position_rest);
+        let f = take(&mut force_rest);
+        let t = take(&mut torque_rest);
+        let v = take(&mut velocity_rest);
+        let w = take(&mut angular_rest);
+        consumed = end;
+        let pair_start = offsets[start] as usize;
+        let pair_end = offsets[chunk_start[chunk + 1] as usize] as usize;
+        let (_, rest) = std::mem::take(&mut tangential_rest).split_at_mut(pair_start - consumed_pairs);
+        let (tg, rest) = rest.split_at_mut(pair_end - pair_start);
+        tangential_rest = rest;
+        let rl = if keep_rolling {
+            let (_, rest) = std::mem::take(&mut rolling_rest).split_at_mut(pair_start - consumed_pairs);
+            let (rl, rest) = rest.split_at_mut(pair_end - pair_start);
+            rolling_rest = rest;
+            rl
+        } else {
+            &mut []
+        };
+        consumed_pairs = pair_end;
+        let wall_new = loop {
+            match wall_new_iter.next() {
+                Some((c, v)) if c == chunk => break v,
+                Some(_) => continue,
+                None => unreachable!("one wall history list per chunk"),
+            }
+        };
+        let even = phase == 0;
+        tasks.push(ChunkTask {
+            chunk,
+            kick_only: false,
+            drift: drift && even,
+            reset: even,
+            kick: !even,
+            base: start,
+            position: x,
+            velocity: v,
+            angular_velocity: w,
+            force: f,
+            torque: t,
+            tangential: tg,
+            rolling: rl,
+            wall_old: &wall_history[chunk],
+            wall_new,
+            external_force: external_range(external_force, even, start..end),
+            external_torque: external_range(external_torque, even, start..end),
+        });
+    }
+    tasks
 }
 
 impl Simulation {
@@ -164,11 +433,12 @@ impl Simulation {
             last_overlap: OverlapRecord::default(),
             near_wall: Vec::new(),
             wall_travel: 0.0,
+            next_drift: None,
             stage_times: StageTimes::default(),
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
-        simulation.compute_forces(None);
+        simulation.compute_forces(None, false);
         simulation.store.shrink_to_fit();
         Ok(simulation)
     }
@@ -227,30 +497,45 @@ impl Simulation {
         let half_dt = 0.5 * self.dt;
         let gravity = self.settings.gravity;
         let clock = std::time::Instant::now();
-        let report = kick_drift(&mut self.store, half_dt, self.dt, gravity, &self.neighbours.reference);
         self.walls.advance(self.dt);
         self.wall_travel += self.max_wall_speed() * self.dt;
         self.step += 1;
         self.time += self.dt;
-        if !report.all_finite {
-            return Err(self.non_finite_error());
-        }
-        let mut clock2 = std::time::Instant::now();
-        self.stage_times.integration += (clock2 - clock).as_secs_f64();
         let trigger = self.neighbours.trigger_distance;
-        if report.max_displacement_squared > trigger * trigger || self.wall_travel > trigger {
-            self.rebuild_neighbours();
-            let now = std::time::Instant::now();
-            self.stage_times.neighbour_search += (now - clock2).as_secs_f64();
-            clock2 = now;
+        // The last step's final kick computed what this step's drift will report (the same
+        // operations on the same values). When that report is finite and triggers no rebuild,
+        // the drift runs inside the force pass, chunk by chunk, saving a pass over memory; the
+        // results are the same bits either way.
+        let fused = match self.next_drift.take() {
+            Some(next) => {
+                next.all_finite && !(next.max_displacement_squared > trigger * trigger) && !(self.wall_travel > trigger)
+            }
+            None => false,
+        };
+        let mut clock2 = std::time::Instant::now();
+        if !fused {
+            let report = kick_drift(&mut self.store, half_dt, self.dt, gravity, &self.neighbours.reference);
+            if !report.all_finite {
+                return Err(self.non_finite_error());
+            }
+            clock2 = std::time::Instant::now();
+            self.stage_times.integration += (clock2 - clock).as_secs_f64();
+            if report.max_displacement_squared > trigger * trigger || self.wall_travel > trigger {
+                self.rebuild_neighbours();
+                let now = std::time::Instant::now();
+                self.stage_times.neighbour_search += (now - clock2).as_secs_f64();
+                clock2 = now;
+            }
         }
         // The final half kick runs inside the force pass, chunk by chunk as forces complete.
-        let finite = self.compute_forces(Some((half_dt, gravity)));
+        let finite = self.compute_forces(Some((half_dt, gravity)), fused);
         self.stage_times.forces += clock2.elapsed().as_secs_f64();
         if !finite {
+            self.next_drift = None;
             return Err(self.non_finite_error());
         }
         if self.last_overlap.ratio > self.settings.blow_up_overlap {
+            self.next_drift = None;
             return Err(self.overlap_error());
         }
         Ok(())
@@ -270,9 +555,11 @@ impl Simulation {
         self.wall_history.resize(chunks, Vec::new());
         self.wall_history_next = vec![Vec::new(); chunks];
         self.stage_times = StageTimes::default();
+        self.next_drift = None;
     }
 
     pub(crate) fn rebuild_neighbours_public(&mut self) {
+        self.next_drift = None;
         self.rebuild_neighbours();
     }
 
@@ -326,8 +613,21 @@ impl Simulation {
 
     /// Evaluates all contact forces and torques (plus the external ones) at the current state
     /// and, with `kick = Some((half_dt, gravity))`, applies the final half kick of the step to each
-    /// chunk as soon as its forces are complete. Returns false if a kicked velocity is not finite.
-    fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>) -> bool {
+    /// chunk as soon as its forces are complete and predicts the next step's drift (stored in
+    /// `self.next_drift`). With `drift`, each chunk's first half kick and drift (which must not
+    /// trigger a rebuild: see [`Self::step`]) runs just before the chunk's forces. Returns false
+    /// if a kicked velocity is not finite.
+    ///
+    /// Order of the chunk tasks. Task `c` evaluates the pairs owned by chunk `c` and writes the
+    /// forces of chunks `c` and `c + 1`; the even tasks reset their two chunks' forces first,
+    /// the odd ones apply the final kick to their two chunks (chunk 0 has a kick of its own
+    /// after task 0). Every even task runs before its odd neighbours, so each force is summed
+    /// in the same order (even task, then odd task) whatever the schedule. With threads: all
+    /// even tasks in parallel, then all odd ones. On one thread: 0, (2, 1), (4, 3), ... so that
+    /// a chunk's data is still in cache when its second task runs (one sweep over memory per
+    /// step instead of two, plus the drift's); the bits are the same.
+    fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>, drift: bool) -> bool {
+        let gravity = kick.map_or(self.settings.gravity, |k| k.1);
         let ParticleStore {
             position,
             velocity,
@@ -344,15 +644,7 @@ impl Simulation {
             ..
         } = &mut self.store;
         let (external_force, external_torque) = (&external_force[..], &external_torque[..]);
-        let (mass_all, inertia_all) = (&mass[..], &inertia[..]);
-        let particles = ParticleView {
-            position,
-            radius,
-            mass,
-            inertia,
-            id,
-            material,
-        };
+        let particles = ParticleView { radius, mass, inertia, id, material };
         let neighbours = &mut self.neighbours;
         let pair_pass = PairPass {
             particles,
@@ -370,169 +662,98 @@ impl Simulation {
             dt: self.dt,
             near_wall: &self.near_wall,
         };
+        let context = TaskContext {
+            pair_pass: &pair_pass,
+            wall_pass: &wall_pass,
+            chunk_start: &neighbours.chunk_start,
+            mass,
+            inertia,
+            reference: &neighbours.reference,
+            kick,
+            gravity,
+            dt: self.dt,
+        };
         let chunk_start = &neighbours.chunk_start;
         let chunks = chunk_start.len() - 1;
         let offsets = &neighbours.offsets;
-        let mut record = OverlapRecord::default();
-        let mut finite = true;
+        let keep_rolling = !neighbours.rolling.is_empty();
+        let mut total = TaskResult::default();
         let mut unused_wall_history = Vec::new();
-        for phase in 0..2 {
-            // Split the mutable arrays into the pieces each task of this phase may write.
-            let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 2);
-            let mut force_rest: &mut [Vector3<f64>] = force;
-            let mut torque_rest: &mut [Vector3<f64>] = torque;
-            let mut velocity_rest: &mut [Vector3<f64>] = velocity;
-            let mut angular_rest: &mut [Vector3<f64>] = angular_velocity;
-            if phase == 1 {
-                // Chunk 0 is complete after phase 0; give it its own kick-only task.
-                let end = chunk_start[1] as usize;
-                let (f, rest) = std::mem::take(&mut force_rest).split_at_mut(end);
-                force_rest = rest;
-                let (t, rest) = std::mem::take(&mut torque_rest).split_at_mut(end);
-                torque_rest = rest;
-                let (v, rest) = std::mem::take(&mut velocity_rest).split_at_mut(end);
-                velocity_rest = rest;
-                let (w, rest) = std::mem::take(&mut angular_rest).split_at_mut(end);
-                angular_rest = rest;
-                tasks.push(ChunkTask {
-                    chunk: 0,
-                    kick_only: true,
-                    base: 0,
-                    velocity: v,
-                    angular_velocity: w,
-                    force: f,
-                    torque: t,
-                    tangential: &mut [],
-                    rolling: &mut [],
-                    wall_old: &[],
-                    wall_new: &mut unused_wall_history,
-                    external_force: &[],
-                    external_torque: &[],
-                });
+        let serial = !use_threads();
+        if serial {
+            // One thread: the tasks one after the other in the cache-friendly order, each
+            // borrowing its slices for its own run.
+            let range_of = |c: usize| chunk_start[c] as usize..chunk_start[(c + 2).min(chunks)] as usize;
+            let pairs_of = |c: usize| offsets[chunk_start[c] as usize] as usize..offsets[chunk_start[c + 1] as usize] as usize;
+            let mut order = Vec::with_capacity(chunks + 1);
+            for c in (0..chunks).step_by(2) {
+                order.push((c, false));
+                order.push(if c == 0 { (0, true) } else { (c - 1, false) });
             }
-            let mut tangential_rest: &mut [Vector3<f64>] = &mut neighbours.tangential;
-            let mut rolling_rest: &mut [Vector3<f64>] = &mut neighbours.rolling;
-            let keep_rolling = !rolling_rest.is_empty();
-            let mut consumed = if phase == 1 { chunk_start[1] as usize } else { 0 };
-            let mut consumed_pairs = 0usize;
-            let mut wall_new_iter = self.wall_history_next.iter_mut().enumerate().skip(phase);
-            for chunk in (phase..chunks).step_by(2) {
-                let start = chunk_start[chunk] as usize;
-                let end = chunk_start[(chunk + 2).min(chunks)] as usize;
-                let (_, rest) = std::mem::take(&mut force_rest).split_at_mut(start - consumed);
-                let (f, rest) = rest.split_at_mut(end - start);
-                force_rest = rest;
-                let (_, rest) = std::mem::take(&mut torque_rest).split_at_mut(start - consumed);
-                let (t, rest) = rest.split_at_mut(end - start);
-                torque_rest = rest;
-                let (_, rest) = std::mem::take(&mut velocity_rest).split_at_mut(start - consumed);
-                let (v, rest) = rest.split_at_mut(end - start);
-                velocity_rest = rest;
-                let (_, rest) = std::mem::take(&mut angular_rest).split_at_mut(start - consumed);
-                let (w, rest) = rest.split_at_mut(end - start);
-                angular_rest = rest;
-                consumed = end;
-                let pair_start = offsets[start] as usize;
-                let pair_end = offsets[chunk_start[chunk + 1] as usize] as usize;
-                let (_, rest) = std::mem::take(&mut tangential_rest).split_at_mut(pair_start - consumed_pairs);
-                let (tg, rest) = rest.split_at_mut(pair_end - pair_start);
-                tangential_rest = rest;
-                let rl = if keep_rolling {
-                    let (_, rest) = std::mem::take(&mut rolling_rest).split_at_mut(pair_start - consumed_pairs);
-                    let (rl, rest) = rest.split_at_mut(pair_end - pair_start);
-                    rolling_rest = rest;
-                    rl
+            if chunks % 2 == 0 {
+                order.push((chunks - 1, false));
+            }
+            for (chunk, kick_only) in order {
+                let even = chunk % 2 == 0 && !kick_only;
+                let range = if kick_only { 0..chunk_start[1] as usize } else { range_of(chunk) };
+                let pairs = if kick_only { 0..0 } else { pairs_of(chunk) };
+                let (wall_old, wall_new) = if kick_only {
+                    (&[] as &[WallHistoryEntry], &mut unused_wall_history)
                 } else {
-                    &mut []
+                    (&self.wall_history[chunk][..], &mut self.wall_history_next[chunk])
                 };
-                consumed_pairs = pair_end;
-                let wall_new = loop {
-                    match wall_new_iter.next() {
-                        Some((c, v)) if c == chunk => break v,
-                        Some(_) => continue,
-                        None => unreachable!("one wall history list per chunk"),
-                    }
-                };
-                tasks.push(ChunkTask {
+                let task = ChunkTask {
                     chunk,
-                    kick_only: false,
-                    base: start,
-                    velocity: v,
-                    angular_velocity: w,
-                    force: f,
-                    torque: t,
-                    tangential: tg,
-                    rolling: rl,
-                    wall_old: &self.wall_history[chunk],
+                    kick_only,
+                    drift: drift && even,
+                    reset: even,
+                    kick: !even,
+                    base: range.start,
+                    position: &mut position[range.clone()],
+                    velocity: &mut velocity[range.clone()],
+                    angular_velocity: &mut angular_velocity[range.clone()],
+                    force: &mut force[range.clone()],
+                    torque: &mut torque[range.clone()],
+                    tangential: &mut neighbours.tangential[pairs.clone()],
+                    rolling: if keep_rolling { &mut neighbours.rolling[pairs] } else { &mut [] },
+                    wall_old,
                     wall_new,
-                    external_force: if phase == 0 && !external_force.is_empty() { &external_force[start..end] } else { &[] },
-                    external_torque: if phase == 0 && !external_torque.is_empty() { &external_torque[start..end] } else { &[] },
-                });
+                    external_force: external_range(external_force, even, range.clone()),
+                    external_torque: external_range(external_torque, even, range.clone()),
+                };
+                total = total.combine(context.run(task));
             }
-            let run = |task: ChunkTask| -> (OverlapRecord, bool) {
-                let mut result = OverlapRecord::default();
-                if !task.kick_only {
-                    if phase == 0 {
-                        reset_forces(task.force, task.external_force);
-                        reset_forces(task.torque, task.external_torque);
-                    }
-                    let owners = chunk_start[task.chunk] as usize..chunk_start[task.chunk + 1] as usize;
-                    let pairs = pair_pass.run(
-                        owners.clone(),
-                        task.base,
-                        task.velocity,
-                        task.angular_velocity,
-                        task.force,
-                        task.torque,
-                        task.tangential,
-                        task.rolling,
-                    );
-                    let walls = wall_pass.run(
-                        owners,
-                        task.base,
-                        task.velocity,
-                        task.angular_velocity,
-                        task.force,
-                        task.torque,
-                        task.wall_old,
-                        task.wall_new,
-                    );
-                    result = pairs.max(walls);
-                }
-                let mut finite = true;
-                if let (1, Some((half_dt, gravity))) = (phase, kick) {
-                    let range = task.base..task.base + task.force.len();
-                    finite = kick_range(
-                        task.velocity,
-                        task.angular_velocity,
-                        task.force,
-                        task.torque,
-                        &mass_all[range.clone()],
-                        &inertia_all[range],
-                        half_dt,
-                        gravity,
-                    );
-                }
-                (result, finite)
-            };
-            #[cfg(feature = "parallel")]
-            if use_threads() {
-                let results: Vec<(OverlapRecord, bool)> = tasks.into_par_iter().map(run).collect();
-                for (r, f) in results {
-                    record = record.max(r);
-                    finite &= f;
-                }
-                continue;
-            }
-            for task in tasks {
-                let (r, f) = run(task);
-                record = record.max(r);
-                finite &= f;
+        } else {
+            for phase in 0..2 {
+                let tasks = split_tasks(
+                    phase,
+                    chunk_start,
+                    offsets,
+                    drift,
+                    position,
+                    velocity,
+                    angular_velocity,
+                    force,
+                    torque,
+                    &mut neighbours.tangential,
+                    &mut neighbours.rolling,
+                    &self.wall_history,
+                    &mut self.wall_history_next,
+                    &mut unused_wall_history,
+                    external_force,
+                    external_torque,
+                );
+                total = total.combine(run_tasks(&context, tasks));
             }
         }
         std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);
-        self.last_overlap = record;
-        finite
+        self.last_overlap = total.record;
+        self.next_drift = if kick.is_some() { Some(total.next_drift) } else { None };
+        debug_assert!(
+            !drift || !(total.drift.max_displacement_squared > self.neighbours.trigger_distance.powi(2)),
+            "a fused drift went beyond the skin criterion"
+        );
+        total.finite
     }
 
     fn overlap_error(&self) -> DemError {
@@ -630,31 +851,13 @@ impl Simulation {
     }
 }
 
-/// Velocity Verlet half kick of one range: v += half_dt (F/m + g), w += half_dt T/I. Returns
-/// false if a new value is not finite. Same arithmetic as [`crate::integrate::half_kick`].
-#[allow(clippy::too_many_arguments)]
-fn kick_range(
-    velocity: &mut [Vector3<f64>],
-    angular_velocity: &mut [Vector3<f64>],
-    force: &[Vector3<f64>],
-    torque: &[Vector3<f64>],
-    mass: &[f64],
-    inertia: &[f64],
-    half_dt: f64,
-    gravity: Vector3<f64>,
-) -> bool {
-    let dv = gravity * half_dt;
-    let mut finite = true;
-    for k in 0..velocity.len() {
-        let v = velocity[k] + force[k] * (half_dt / mass[k]) + dv;
-        let w = angular_velocity[k] + torque[k] * (half_dt / inertia[k]);
-        velocity[k] = v;
-        angular_velocity[k] = w;
-        // A sum is finite only if every term is; a tree of sums keeps the loop free of a
-        // floating-point dependency chain.
-        finite &= ((v.x + v.y) + (v.z + w.x) + (w.y + w.z)).is_finite();
+/// The external forces or torques of `range` for a task that resets forces (`reset`), else none.
+fn external_range(values: &[Vector3<f64>], reset: bool, range: std::ops::Range<usize>) -> &[Vector3<f64>] {
+    if reset && !values.is_empty() {
+        &values[range]
+    } else {
+        &[]
     }
-    finite
 }
 
 /// Sets `values` to `external` (if it is non-empty) or zero.

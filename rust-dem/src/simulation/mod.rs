@@ -4,6 +4,7 @@
 mod diagnostics;
 mod engine;
 mod pair_forces;
+mod pair_forces_two_lane;
 mod settings;
 mod wall_forces;
 

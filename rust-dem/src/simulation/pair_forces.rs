@@ -13,12 +13,11 @@ use crate::contact::normal_hertz::hertz_normal_force;
 use crate::contact::tangential_mindlin::mindlin_tangential_force;
 use crate::contact::{ContactGeometry, ContactHistory, ContactModel, NormalModel, PairTable, RollingModel, TangentialModel};
 
-/// Read-only views of the particle arrays the force passes need (the velocities are passed to
-/// each task separately, as slices of the range the task owns).
+/// Read-only views of the particle arrays the force passes need (positions and velocities are
+/// passed to each task separately, as slices of the range the task owns: the drift of a fused
+/// step writes them in the same pass).
 #[derive(Clone, Copy)]
 pub struct ParticleView<'a> {
-    /// Centre positions, m.
-    pub position: &'a [Vector3<f64>],
     /// Radii, m.
     pub radius: &'a [f64],
     /// Masses, kg.
@@ -80,14 +79,15 @@ pub struct PairPass<'a> {
 
 impl PairPass<'_> {
     /// Accumulates the contact forces of the pairs owned by `owners` into `force` / `torque`,
-    /// whose entry 0 is particle `base` (as for `velocity` / `angular_velocity`, which must cover
-    /// every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
+    /// whose entry 0 is particle `base` (as for `position` / `velocity` / `angular_velocity`,
+    /// which must cover every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
     /// may be empty when no rolling history is kept). Returns the largest overlap.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
+        position: &[Vector3<f64>],
         velocity: &[Vector3<f64>],
         angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
@@ -101,13 +101,11 @@ impl PairPass<'_> {
             && rolling.is_empty();
         if plain {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the processor supports AVX2 (checked just above).
-                return unsafe {
-                    self.run_hertz_mindlin_avx2(owners, base, velocity, angular_velocity, force, torque, tangential)
-                };
+            {
+                return self.run_hertz_mindlin_two_lane(owners, base, position, velocity, angular_velocity, force, torque, tangential);
             }
-            return self.run_hertz_mindlin(owners, base, velocity, angular_velocity, force, torque, tangential);
+            #[cfg(not(target_arch = "x86_64"))]
+            return self.run_hertz_mindlin(owners, base, position, velocity, angular_velocity, force, torque, tangential);
         }
         let s = &self.particles;
         let keep_rolling = !rolling.is_empty();
@@ -115,7 +113,7 @@ impl PairPass<'_> {
         let first_pair = self.offsets[owners.start] as usize;
         let mut record = OverlapRecord::default();
         for i in owners {
-            let xi = s.position[i];
+            let xi = position[i - base];
             let vi = velocity[i - base];
             let wi = angular_velocity[i - base];
             let ri = s.radius[i];
@@ -127,7 +125,7 @@ impl PairPass<'_> {
             for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
                 let j = self.partner[k] as usize;
                 let local = k - first_pair;
-                let d = xi - s.position[j];
+                let d = xi - position[j - base];
                 let rj = s.radius[j];
                 let reach = ri + rj;
                 let distance_squared = d.norm_squared();
@@ -197,35 +195,16 @@ impl PairPass<'_> {
     /// [`Self::run`] for Hertz + Mindlin without rolling resistance, the default law: the same
     /// arithmetic as `ContactModel::force` in the same order (so the same bits), written out
     /// so that no rolling terms, model dispatch or intermediate structs remain in the loop.
-    /// [`Self::run_hertz_mindlin`] compiled for AVX2: the three-operand instruction forms save
-    /// most register copies of the SSE2 baseline (about 5 % of the step in the dense bed). No
-    /// fused multiply-add is generated (Rust never contracts a * b + c), so the results are the
-    /// same bits as the baseline build.
-    ///
-    /// # Safety
-    /// The processor must support AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    /// This one-pair loop runs where the two-lane form (`pair_forces_two_lane.rs`, x86-64
+    /// only) is not available, and is the reference of that form's test.
     #[allow(clippy::too_many_arguments)]
-    unsafe fn run_hertz_mindlin_avx2(
-        &self,
-        owners: std::ops::Range<usize>,
-        base: usize,
-        velocity: &[Vector3<f64>],
-        angular_velocity: &[Vector3<f64>],
-        force: &mut [Vector3<f64>],
-        torque: &mut [Vector3<f64>],
-        tangential: &mut [Vector3<f64>],
-    ) -> OverlapRecord {
-        self.run_hertz_mindlin(owners, base, velocity, angular_velocity, force, torque, tangential)
-    }
-
-    #[allow(clippy::too_many_arguments)]
+    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
     #[inline(always)]
-    fn run_hertz_mindlin(
+    pub(super) fn run_hertz_mindlin(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
+        position: &[Vector3<f64>],
         velocity: &[Vector3<f64>],
         angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
@@ -237,7 +216,7 @@ impl PairPass<'_> {
         let first_pair = self.offsets[owners.start] as usize;
         let mut record = OverlapRecord::default();
         for i in owners {
-            let xi = s.position[i];
+            let xi = position[i - base];
             let vi = velocity[i - base];
             let wi = angular_velocity[i - base];
             let ri = s.radius[i];
@@ -250,7 +229,7 @@ impl PairPass<'_> {
             let history_row = &mut tangential[row.start - first_pair..row.end - first_pair];
             for (&partner, history) in self.partner[row].iter().zip(history_row.iter_mut()) {
                 let j = partner as usize;
-                let d = xi - s.position[j];
+                let d = xi - position[j - base];
                 let rj = s.radius[j];
                 let reach = ri + rj;
                 let distance_squared = d.norm_squared();

@@ -85,7 +85,7 @@ pub struct WallPass<'a> {
 
 impl WallPass<'_> {
     /// Adds the wall forces of particles `owners` to `force` / `torque` (entry 0 = particle
-    /// `base`, as for `velocity` / `angular_velocity`), reading the history from `old` and
+    /// `base`, as for `position` / `velocity` / `angular_velocity`), reading the history from `old` and
     /// writing the surviving history to `new` (both sorted by particle). Returns the largest
     /// wall overlap.
     #[allow(clippy::too_many_arguments)]
@@ -93,6 +93,7 @@ impl WallPass<'_> {
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
+        position: &[Vector3<f64>],
         velocity: &[Vector3<f64>],
         angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
@@ -121,7 +122,7 @@ impl WallPass<'_> {
                 end += 1;
             }
             let own = &old[cursor..end];
-            let xi = p.position[i];
+            let xi = position[i - base];
             let ri = p.radius[i];
             let mut fi = Vector3::zeros();
             let mut ti = Vector3::zeros();
