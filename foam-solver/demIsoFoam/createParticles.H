@@ -390,6 +390,7 @@ bool demParticles = false;
         demStatsPtr()
             << "# time particles kineticEnergy maxOverlapByD subSteps"
             << " demSeconds mappingSeconds smoothingSeconds interfaceSeconds"
-            << " fluidSeconds momentumMismatch epsMin epsMax" << endl;
+            << " fluidSeconds momentumMismatch epsMin epsMax"
+            << " wallForceX wallForceY wallForceZ" << endl;
     }
 }

@@ -150,6 +150,9 @@ pub mod ffi {
         pub drag_on_particles: [f64; 3],
         /// Integral of the exchange term Ksl (U - Us) over the mesh, N.
         pub exchange_integral: [f64; 3],
+        /// Mean force of the particle walls on all particles over this step, N, from the
+        /// particles' momentum balance: (P_end - P_start) / dt - sum of fluid forces - M g.
+        pub wall_force: [f64; 3],
         /// |drag_on_particles - exchange_integral| / max(|drag_on_particles|, |exchange_integral|)
         /// (0 when both vanish; -1 when not checked, i.e. not twoWay).
         pub momentum_mismatch: f64,

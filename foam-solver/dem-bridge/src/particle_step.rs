@@ -284,6 +284,7 @@ impl Coupling {
                 max_overlap_ratio: 0.0,
                 drag_on_particles: [0.0; 3],
                 exchange_integral: [0.0; 3],
+                wall_force: [0.0; 3],
                 momentum_mismatch: -1.0,
                 void_fraction_min: 1.0,
                 void_fraction_max: 1.0,
@@ -371,10 +372,21 @@ impl Coupling {
             1
         };
         let dem_time_step = dt_fluid / sub_steps as f64;
+        // The walls' force on the particles from their momentum balance over the sub-steps (pair
+        // forces cancel; gravity and the frozen fluid forces are known).
+        let momentum = |simulation: &Simulation| -> Vector3<f64> {
+            let store = simulation.particles();
+            store.mass.iter().zip(&store.velocity).map(|(m, v)| *m * v).sum()
+        };
+        let momentum_before = momentum(&state.simulation);
+        let store = state.simulation.particles();
+        let fluid_force: Vector3<f64> = if store.external_enabled { store.external_force.iter().sum() } else { Vector3::zeros() };
+        let weight: Vector3<f64> = store.mass.iter().sum::<f64>() * state.simulation.settings().gravity;
         if n_particles > 0 {
             state.simulation.set_time_step(dem_time_step).map_err(bridge("DEM"))?;
             state.simulation.run(sub_steps as u64).map_err(bridge("DEM"))?;
         }
+        let wall_force = (momentum(&state.simulation) - momentum_before) / dt_fluid - fluid_force - weight;
         let dem_seconds = clock.elapsed().as_secs_f64();
 
         // 3. Mapping, smoothing, bounding and the exchange fields at the new positions.
@@ -414,6 +426,7 @@ impl Coupling {
             max_overlap_ratio: state.simulation.max_overlap_ratio(),
             drag_on_particles: to_array(&drag_sum),
             exchange_integral: to_array(&exchange_integral),
+            wall_force: to_array(&wall_force),
             momentum_mismatch: mismatch,
             void_fraction_min: eps_min,
             void_fraction_max: eps_max,

@@ -111,8 +111,13 @@ pub fn momentum_balance(
 
 /// Smooths Ksl and each component of KslUs with `operator` (eq. 14); integrals are conserved.
 pub fn smooth_exchange(operator: &SmoothingOperator, fields: &ExchangeFields) -> CouplingResult<ExchangeFields> {
-    let (ksl, _) = operator.smooth(&fields.ksl, "Ksl")?;
-    let (ksl_us, _) = operator.smooth_vectors(&fields.ksl_us, "KslUs")?;
+    // All four in one solve.
+    let components: [Vec<f64>; 3] = std::array::from_fn(|axis| fields.ksl_us.iter().map(|value| value[axis]).collect());
+    let [(ksl, _), (x, _), (y, _), (z, _)] = operator.smooth_many(
+        [&fields.ksl[..], &components[0][..], &components[1][..], &components[2][..]],
+        ["Ksl", "KslUs.x", "KslUs.y", "KslUs.z"],
+    )?;
+    let ksl_us = (0..ksl.len()).map(|cell| Vector3::new(x[cell], y[cell], z[cell])).collect();
     Ok(ExchangeFields { ksl, ksl_us })
 }
 

@@ -122,6 +122,19 @@ struct FaceTriangle {
     normal: Vector3<f64>,
 }
 
+/// One boundary plane of a cell, oriented out of the cell: a fan triangle's plane, stored once
+/// per face when the face's triangles are coplanar (bitwise-equal normals; they share the base
+/// point), degenerate triangles left out (they bound nothing).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CellPlane {
+    /// A point of the plane (the face's tet base point), m.
+    pub base: Vector3<f64>,
+    /// Outward unit normal.
+    pub normal: Vector3<f64>,
+    /// The face the plane belongs to.
+    pub face: usize,
+}
+
 /// Point location on a [`FoamMesh`] (see the module docs for the inside test and the search).
 #[derive(Debug, Clone)]
 pub struct CellLocator {
@@ -133,6 +146,9 @@ pub struct CellLocator {
     /// boundary triangle's plane): then a point inside all those planes is inside the cell.
     cell_is_star: Vec<bool>,
     face_unit_normals: Vec<Vector3<f64>>,
+    /// Each cell's planes (all cells; the inside test uses them for star cells only).
+    cell_plane_offsets: Vec<usize>,
+    cell_planes: Vec<CellPlane>,
     cell_bounds: Vec<Bounds>,
     mesh_bounds: Bounds,
     grid_origin: Vector3<f64>,
@@ -278,6 +294,26 @@ impl CellLocator {
         }
 
         let face_unit_normals = mesh.face_areas().iter().map(|area| area / (area.norm() + VSMALL)).collect();
+        let mut cell_plane_offsets = Vec::with_capacity(mesh.n_cells() + 1);
+        let mut cell_planes = Vec::new();
+        cell_plane_offsets.push(0);
+        for cell in 0..mesh.n_cells() {
+            for &face in mesh.cell_faces(cell) {
+                let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
+                let first_of_face = cell_planes.len();
+                for triangle in &face_triangles[face_triangle_offsets[face]..face_triangle_offsets[face + 1]] {
+                    if triangle.normal == Vector3::zeros() {
+                        continue;
+                    }
+                    let normal = sign * triangle.normal;
+                    let known = cell_planes[first_of_face..].iter().any(|plane: &CellPlane| plane.normal == normal && plane.base == triangle.base);
+                    if !known {
+                        cell_planes.push(CellPlane { base: triangle.base, normal, face });
+                    }
+                }
+            }
+            cell_plane_offsets.push(cell_planes.len());
+        }
         let mut locator = Self {
             tet_base_points,
             face_triangle_offsets,
@@ -285,6 +321,8 @@ impl CellLocator {
             cell_is_convex,
             cell_is_star,
             face_unit_normals,
+            cell_plane_offsets,
+            cell_planes,
             cell_bounds,
             mesh_bounds,
             grid_origin: mesh_bounds.min,
@@ -356,17 +394,31 @@ impl CellLocator {
     /// of a star cell (all tetrahedra positive) and returns `Some(convex)`; returns `None` (and
     /// calls nothing) for other cells. A point within 1e-15 m of the inner side of all planes is in
     /// the cell; one beyond a plane is outside if the cell is convex, and undecided otherwise.
-    pub fn for_each_boundary_plane(&self, mesh: &FoamMesh, cell: usize, mut action: impl FnMut(usize, &Vector3<f64>, Vector3<f64>)) -> Option<bool> {
+    pub fn for_each_boundary_plane(&self, _mesh: &FoamMesh, cell: usize, mut action: impl FnMut(usize, &Vector3<f64>, Vector3<f64>)) -> Option<bool> {
         if !self.cell_is_star[cell] {
             return None;
         }
-        for &face in mesh.cell_faces(cell) {
-            let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
-            for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
-                action(face, &triangle.base, sign * triangle.normal);
-            }
+        // Coplanar triangles of a face give the same plane, and degenerate ones bound nothing:
+        // each distinct plane once is the same test.
+        for plane in self.planes(cell) {
+            action(plane.face, &plane.base, plane.normal);
         }
         Some(self.cell_is_convex[cell])
+    }
+
+    /// The distinct boundary planes of `cell`, oriented outwards.
+    pub(crate) fn planes(&self, cell: usize) -> &[CellPlane] {
+        &self.cell_planes[self.cell_plane_offsets[cell]..self.cell_plane_offsets[cell + 1]]
+    }
+
+    /// True for a cell whose tetrahedra all have positive volume (plane test decides "inside").
+    pub(crate) fn is_star(&self, cell: usize) -> bool {
+        self.cell_is_star[cell]
+    }
+
+    /// True for a cell whose triangulated boundary is convex (plane test decides "outside" too).
+    pub(crate) fn is_convex(&self, cell: usize) -> bool {
+        self.cell_is_convex[cell]
     }
 
     /// For a convex cell, the largest signed distance (m) of `point` from the cell's boundary
@@ -392,14 +444,11 @@ impl CellLocator {
         if !self.cell_is_star[cell] {
             return self.point_in_cell_tets(mesh, point, cell);
         }
-        for &face in mesh.cell_faces(cell) {
-            let sign = if mesh.owner()[face] == cell { 1.0 } else { -1.0 };
-            for triangle in &self.face_triangles[self.face_triangle_offsets[face]..self.face_triangle_offsets[face + 1]] {
-                if sign * (point - triangle.base).dot(&triangle.normal) > SMALL {
-                    // Beyond a boundary plane: outside a convex cell, but a non-convex cell may
-                    // still hold the point in a fold.
-                    return !self.cell_is_convex[cell] && self.point_in_cell_tets(mesh, point, cell);
-                }
+        for plane in self.planes(cell) {
+            if (point - plane.base).dot(&plane.normal) > SMALL {
+                // Beyond a boundary plane: outside a convex cell, but a non-convex cell may
+                // still hold the point in a fold.
+                return !self.cell_is_convex[cell] && self.point_in_cell_tets(mesh, point, cell);
             }
         }
         true

@@ -4,6 +4,7 @@
 
 mod coupling_error;
 pub mod drag;
+mod envelope_cholesky;
 mod exchange;
 mod flat_arrays;
 pub mod fluid_forces;

@@ -8,11 +8,17 @@
 //!
 //! over the internal faces f of cell j; boundary faces add nothing (zero gradient at every patch).
 //! The matrix is symmetric positive definite and every row's off-diagonal part sums to zero, so
-//! sum_j V_j xi_s,j = sum_j V_j xi_j: the integral is conserved. The solve is Jacobi-preconditioned
-//! conjugate gradients to a relative residual of 1e-12; the remaining residual's integral is then
+//! sum_j V_j xi_s,j = sum_j V_j xi_j: the integral is conserved. The solve (see "Solver" below)
+//! reaches a relative residual of 1e-12; the remaining residual's integral is then
 //! removed by adding a constant (the null space of the Laplacian), so the integral is conserved to
 //! round-off, not just to the solver tolerance. A non-negative field stays non-negative up to
 //! round-off (the matrix is an M-matrix).
+//!
+//! Solver: when the matrix's envelope is small enough (structured meshes up to some 10^5 cells) it is
+//! factorised once ([`EnvelopeCholesky`], reverse Cuthill-McKee order) and each smoothing is two
+//! triangular sweeps, several fields in one sweep; CG then only verifies the residual (and would
+//! refine it). Larger meshes use the Jacobi-preconditioned CG from the field itself as the guess.
+//! Either way the result meets the same residual and is exactly conservative.
 //!
 //! Face weights. OpenFOAM's `fvm::laplacian(xi)` with the Gauss scheme has face coefficient
 //! |S_f| * deltaCoeff_f, and which deltaCoeff depends on the snGrad scheme
@@ -37,6 +43,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::coupling_error::{CouplingError, CouplingResult};
+use super::envelope_cholesky::EnvelopeCholesky;
 use super::mesh::FoamMesh;
 
 /// Relative residual the conjugate-gradient solve reaches.
@@ -119,7 +126,7 @@ pub fn face_weights(mesh: &FoamMesh, scheme: FaceWeightScheme) -> Vec<f64> {
 /// What a smoothing solve did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmoothingReport {
-    /// Conjugate-gradient iterations.
+    /// Conjugate-gradient iterations (0 when the direct solve already met the tolerance).
     pub iterations: usize,
     /// Final relative residual |b - A x| / |b|.
     pub relative_residual: f64,
@@ -135,6 +142,8 @@ pub struct SmoothingOperator {
     neighbour_offsets: Vec<usize>,
     neighbour_cells: Vec<usize>,
     volumes: Vec<f64>,
+    /// The factorised matrix, when its envelope fits (see `envelope_cholesky`); else CG alone.
+    direct: Option<EnvelopeCholesky>,
 }
 
 fn fixed_order_sum(values: impl Fn(usize) -> f64 + Sync, n: usize) -> f64 {
@@ -208,7 +217,15 @@ impl SmoothingOperator {
             }
             neighbour_offsets.push(neighbour_cells.len());
         }
-        Ok(Self { length, diagonal, off_diagonal, neighbour_offsets, neighbour_cells, volumes })
+        let direct = EnvelopeCholesky::new(&diagonal, &|cell: usize| {
+            (neighbour_offsets[cell]..neighbour_offsets[cell + 1]).map(|entry| (neighbour_cells[entry], off_diagonal[entry])).collect()
+        });
+        Ok(Self { length, diagonal, off_diagonal, neighbour_offsets, neighbour_cells, volumes, direct })
+    }
+
+    /// True when the matrix is factorised (direct solve; CG only checks the residual).
+    pub fn is_direct(&self) -> bool {
+        self.direct.is_some()
     }
 
     /// The smoothing length lambda (m).
@@ -243,58 +260,99 @@ impl SmoothingOperator {
     /// Smooths a per-cell field `field` (any unit; a density such as a solid fraction or Ksl,
     /// not an extensive per-cell amount). `name` appears in the error if the solve fails.
     pub fn smooth(&self, field: &[f64], name: &str) -> CouplingResult<(Vec<f64>, SmoothingReport)> {
+        let [result] = self.smooth_many([field], [name])?;
+        Ok(result)
+    }
+
+    /// Smooths M fields at once (one sweep of the direct solver for all of them); each result is
+    /// what [`SmoothingOperator::smooth`] gives for that field alone, to the solver tolerance.
+    pub fn smooth_many<const M: usize>(&self, fields: [&[f64]; M], names: [&str; M]) -> CouplingResult<[(Vec<f64>, SmoothingReport); M]> {
         let n = self.n_cells();
-        if field.len() != n {
-            return Err(CouplingError::LengthMismatch { what: format!("field {name}"), got: field.len(), expected: n });
+        for (field, name) in fields.iter().zip(names) {
+            if field.len() != n {
+                return Err(CouplingError::LengthMismatch { what: format!("field {name}"), got: field.len(), expected: n });
+            }
+            if let Some(cell) = field.iter().position(|value| !value.is_finite()) {
+                return Err(CouplingError::NotFinite {
+                    what: format!("field {name} before smoothing"),
+                    index: cell,
+                    value: field[cell],
+                    cause: "a non-finite particle quantity was mapped".to_string(),
+                });
+            }
         }
-        if let Some(cell) = field.iter().position(|value| !value.is_finite()) {
-            return Err(CouplingError::NotFinite {
-                what: format!("field {name} before smoothing"),
-                index: cell,
-                value: field[cell],
-                cause: "a non-finite particle quantity was mapped".to_string(),
-            });
+        let rhs: [Vec<f64>; M] = std::array::from_fn(|r| fields[r].iter().zip(&self.volumes).map(|(value, volume)| value * volume).collect());
+        let mut solutions: [Vec<f64>; M] = std::array::from_fn(|r| match &self.direct {
+            Some(_) => rhs[r].clone(),
+            // The field itself is the starting guess of the iteration.
+            None => fields[r].to_vec(),
+        });
+        if let Some(direct) = &self.direct {
+            let columns: [&mut [f64]; M] = {
+                let mut iter = solutions.iter_mut();
+                std::array::from_fn(|_| iter.next().map(|v| &mut v[..]).unwrap_or(&mut []))
+            };
+            direct.solve(columns);
         }
-        let rhs: Vec<f64> = field.iter().zip(&self.volumes).map(|(value, volume)| value * volume).collect();
-        let rhs_norm = dot(&rhs, &rhs).sqrt();
-        let mut solution = field.to_vec();
-        if rhs_norm == 0.0 {
-            solution.iter_mut().for_each(|value| *value = 0.0);
-            return Ok((solution, SmoothingReport { iterations: 0, relative_residual: 0.0 }));
+        let mut reports = [SmoothingReport { iterations: 0, relative_residual: 0.0 }; M];
+        for r in 0..M {
+            let rhs_norm = dot(&rhs[r], &rhs[r]).sqrt();
+            if rhs_norm == 0.0 {
+                solutions[r].iter_mut().for_each(|value| *value = 0.0);
+                continue;
+            }
+            // After the direct solve this only checks (and, were it ever needed, refines).
+            reports[r] = self.conjugate_gradients(&rhs[r], rhs_norm, &mut solutions[r], names[r])?;
+            // A constant is in the Laplacian's null space: shifting by it fixes the integral exactly.
+            let target = fixed_order_sum(|cell| rhs[r][cell], n);
+            let solution = &solutions[r];
+            let achieved = fixed_order_sum(|cell| solution[cell] * self.volumes[cell], n);
+            let total_volume = fixed_order_sum(|cell| self.volumes[cell], n);
+            let shift = (target - achieved) / total_volume;
+            solutions[r].iter_mut().for_each(|value| *value += shift);
         }
+        let mut solutions = solutions.into_iter();
+        Ok(std::array::from_fn(|r| (solutions.next().unwrap_or_default(), reports[r])))
+    }
+
+    /// Jacobi-preconditioned CG on A x = rhs from the guess in `solution`, to SMOOTHING_TOLERANCE.
+    fn conjugate_gradients(&self, rhs: &[f64], rhs_norm: f64, solution: &mut [f64], name: &str) -> CouplingResult<SmoothingReport> {
+        let n = self.n_cells();
         let mut product = vec![0.0; n];
-        self.apply(&solution, &mut product);
+        self.apply(solution, &mut product);
         let mut residual: Vec<f64> = rhs.iter().zip(&product).map(|(b, ax)| b - ax).collect();
-        let mut preconditioned: Vec<f64> = residual.iter().zip(&self.diagonal).map(|(r, d)| r / d).collect();
-        let mut direction = preconditioned.clone();
-        let mut residual_dot = dot(&residual, &preconditioned);
         let mut relative_residual = dot(&residual, &residual).sqrt() / rhs_norm;
-        let max_iterations = 10 * n + 100;
         let mut iterations = 0;
-        while relative_residual > SMOOTHING_TOLERANCE && iterations < max_iterations {
-            self.apply(&direction, &mut product);
-            let curvature = dot(&direction, &product);
-            if curvature <= 0.0 {
-                break;
-            }
-            let step = residual_dot / curvature;
-            for cell in 0..n {
-                solution[cell] += step * direction[cell];
-                residual[cell] -= step * product[cell];
-            }
-            iterations += 1;
-            relative_residual = dot(&residual, &residual).sqrt() / rhs_norm;
-            if relative_residual <= SMOOTHING_TOLERANCE {
-                break;
-            }
-            for cell in 0..n {
-                preconditioned[cell] = residual[cell] / self.diagonal[cell];
-            }
-            let new_residual_dot = dot(&residual, &preconditioned);
-            let ratio = new_residual_dot / residual_dot;
-            residual_dot = new_residual_dot;
-            for cell in 0..n {
-                direction[cell] = preconditioned[cell] + ratio * direction[cell];
+        if relative_residual > SMOOTHING_TOLERANCE {
+            let mut preconditioned: Vec<f64> = residual.iter().zip(&self.diagonal).map(|(r, d)| r / d).collect();
+            let mut direction = preconditioned.clone();
+            let mut residual_dot = dot(&residual, &preconditioned);
+            let max_iterations = 10 * n + 100;
+            while relative_residual > SMOOTHING_TOLERANCE && iterations < max_iterations {
+                self.apply(&direction, &mut product);
+                let curvature = dot(&direction, &product);
+                if curvature <= 0.0 {
+                    break;
+                }
+                let step = residual_dot / curvature;
+                for cell in 0..n {
+                    solution[cell] += step * direction[cell];
+                    residual[cell] -= step * product[cell];
+                }
+                iterations += 1;
+                relative_residual = dot(&residual, &residual).sqrt() / rhs_norm;
+                if relative_residual <= SMOOTHING_TOLERANCE {
+                    break;
+                }
+                for cell in 0..n {
+                    preconditioned[cell] = residual[cell] / self.diagonal[cell];
+                }
+                let new_residual_dot = dot(&residual, &preconditioned);
+                let ratio = new_residual_dot / residual_dot;
+                residual_dot = new_residual_dot;
+                for cell in 0..n {
+                    direction[cell] = preconditioned[cell] + ratio * direction[cell];
+                }
             }
         }
         // Written so that a NaN residual also fails.
@@ -306,24 +364,22 @@ impl SmoothingOperator {
                 tolerance: SMOOTHING_TOLERANCE,
             });
         }
-        // A constant is in the Laplacian's null space: shifting by it fixes the integral exactly.
-        let target = fixed_order_sum(|cell| rhs[cell], n);
-        let achieved = fixed_order_sum(|cell| solution[cell] * self.volumes[cell], n);
-        let total_volume = fixed_order_sum(|cell| self.volumes[cell], n);
-        let shift = (target - achieved) / total_volume;
-        solution.iter_mut().for_each(|value| *value += shift);
-        Ok((solution, SmoothingReport { iterations, relative_residual }))
+        Ok(SmoothingReport { iterations, relative_residual })
     }
 
-    /// Smooths each component of a per-cell vector field (e.g. Ksl*Us).
+    /// Smooths each component of a per-cell vector field (e.g. Ksl*Us), all three in one solve.
     pub fn smooth_vectors(&self, field: &[Vector3<f64>], name: &str) -> CouplingResult<(Vec<Vector3<f64>>, SmoothingReport)> {
+        let components: [Vec<f64>; 3] = std::array::from_fn(|axis| field.iter().map(|value| value[axis]).collect());
+        let names = [format!("{name}.x"), format!("{name}.y"), format!("{name}.z")];
+        let smoothed = self.smooth_many(
+            [&components[0][..], &components[1][..], &components[2][..]],
+            [names[0].as_str(), names[1].as_str(), names[2].as_str()],
+        )?;
         let mut result = vec![Vector3::zeros(); field.len()];
         let mut report = SmoothingReport { iterations: 0, relative_residual: 0.0 };
-        for (axis, axis_name) in ["x", "y", "z"].iter().enumerate() {
-            let component: Vec<f64> = field.iter().map(|value| value[axis]).collect();
-            let (smoothed, component_report) = self.smooth(&component, &format!("{name}.{axis_name}"))?;
-            for (value, smoothed_value) in result.iter_mut().zip(smoothed) {
-                value[axis] = smoothed_value;
+        for (axis, (values, component_report)) in smoothed.iter().enumerate() {
+            for (value, smoothed_value) in result.iter_mut().zip(values) {
+                value[axis] = *smoothed_value;
             }
             report.iterations = report.iterations.max(component_report.iterations);
             report.relative_residual = report.relative_residual.max(component_report.relative_residual);

@@ -70,6 +70,13 @@ fn satellites_in_convex_cell(
             projections[index + 1] = normal[axis];
             index += 2;
         }
+        // No satellite can be beyond this plane when the outer shell's furthest point is not
+        // (rounding is monotonic, so the bound holds for the computed values too): most planes
+        // of a cell are far from a particle in it.
+        let furthest_projection = projections.iter().fold(0.0f64, |a, &b| a.max(b));
+        if distance + shells[1] * furthest_projection <= SMALL {
+            return;
+        }
         for (shell, shell_radius) in shells.iter().enumerate() {
             for (direction, projection) in projections.iter().enumerate() {
                 let satellite = 14 * shell + direction;
@@ -111,66 +118,118 @@ pub fn unit_satellite_offsets() -> [Vector3<f64>; POINTS_PER_PARTICLE - 1] {
     offsets
 }
 
-/// A particle's centre cell and its (cell, weight) pairs.
-type ParticlePairs = (Option<usize>, Vec<(usize, f64)>);
+/// Steps of the plane walk for one satellite before the general search takes over.
+const MAX_PLANE_WALK: usize = 4;
 
-fn particle_pairs(
+/// The cell holding `point`, walking from `start` across the plane the point is furthest beyond,
+/// as long as the cells are convex star cells (where the plane test alone decides, exactly as
+/// `CellLocator::point_in_cell`). `None` when the walk cannot decide (non-convex cell, boundary
+/// face, too many steps): the caller then uses the general search.
+fn walk_planes(locator: &CellLocator, mesh: &FoamMesh, point: &Vector3<f64>, start: usize) -> Option<usize> {
+    const SMALL: f64 = 1e-15;
+    let mut cell = start;
+    for _ in 0..MAX_PLANE_WALK {
+        if !locator.is_star(cell) {
+            return None;
+        }
+        let mut furthest = SMALL;
+        let mut exit = None;
+        for plane in locator.planes(cell) {
+            let beyond = (point - plane.base).dot(&plane.normal);
+            if beyond > furthest {
+                furthest = beyond;
+                exit = Some(plane.face);
+            }
+        }
+        match exit {
+            None => return Some(cell),
+            Some(face) if locator.is_convex(cell) && face < mesh.n_internal_faces() => {
+                let owner = mesh.owner()[face];
+                cell = if owner == cell { mesh.neighbour()[face] } else { owner };
+            }
+            Some(_) => return None,
+        }
+    }
+    None
+}
+
+/// Adds one point to `cell` in the short per-particle list (few distinct cells: a linear scan
+/// beats sorting 29 entries).
+fn add_point(counts: &mut [(usize, u32); POINTS_PER_PARTICLE], n_counts: &mut usize, cell: usize) {
+    match counts[..*n_counts].iter_mut().find(|(known, _)| *known == cell) {
+        Some((_, count)) => *count += 1,
+        None => {
+            counts[*n_counts] = (cell, 1);
+            *n_counts += 1;
+        }
+    }
+}
+
+/// Maps one particle: appends its (cell, weight) pairs to `weights` and returns its centre cell.
+fn map_particle(
     mesh: &FoamMesh,
     locator: &CellLocator,
-    offsets: &[Vector3<f64>],
+    offsets: &[Vector3<f64>; POINTS_PER_PARTICLE - 1],
     shells: [f64; 2],
     position: &Vector3<f64>,
     radius: f64,
     hint: Option<usize>,
-) -> ParticlePairs {
+    weights: &mut ParticleCellWeights,
+) -> Option<usize> {
     let share = 1.0 / POINTS_PER_PARTICLE as f64;
     let centre_cell = locator.locate(mesh, position, hint);
     let exits = centre_cell.and_then(|cell| satellites_in_convex_cell(locator, mesh, cell, position, [radius * shells[0], radius * shells[1]]));
-    // Points per cell, few distinct cells: a short list beats sorting 29 entries.
-    let mut counts: Vec<(usize, u32)> = Vec::with_capacity(8);
-    let mut add = |cell: usize| match counts.iter_mut().find(|(known, _)| *known == cell) {
-        Some((_, count)) => *count += 1,
-        None => counts.push((cell, 1)),
-    };
+    let mut counts = [(0usize, 0u32); POINTS_PER_PARTICLE];
+    let mut n_counts = 0usize;
     let mut n_found = 0u32;
     for (index, offset) in offsets.iter().enumerate() {
-        let start = match (&exits, centre_cell) {
+        let point = position + radius * offset;
+        let found = match (&exits, centre_cell) {
             (Some((exits, convex)), Some(centre)) => match exits[index] {
-                None => {
-                    add(centre);
-                    n_found += 1;
-                    continue;
-                }
+                None => Some(centre),
                 // Continue the search in the cell across the face the point is furthest beyond.
                 Some(face) if *convex && face < mesh.n_internal_faces() => {
                     let owner = mesh.owner()[face];
-                    Some(if owner == centre { mesh.neighbour()[face] } else { owner })
+                    let next = if owner == centre { mesh.neighbour()[face] } else { owner };
+                    walk_planes(locator, mesh, &point, next).or_else(|| locator.locate(mesh, &point, Some(next)))
                 }
-                Some(_) => Some(centre),
+                Some(_) => locator.locate(mesh, &point, Some(centre)),
             },
-            _ => centre_cell.or(hint),
+            _ => locator.locate(mesh, &point, centre_cell.or(hint)),
         };
-        if let Some(cell) = locator.locate(mesh, &(position + radius * offset), start) {
-            add(cell);
+        if let Some(cell) = found {
+            add_point(&mut counts, &mut n_counts, cell);
             n_found += 1;
         }
     }
-    let mut pairs = Vec::with_capacity(counts.len() + 1);
+    let mut pairs = [(0usize, 0.0f64); POINTS_PER_PARTICLE + 1];
+    let mut n_pairs = 0;
     match centre_cell {
         Some(centre) => {
             // Shares of satellites outside the mesh go to the centre cell.
             let missing = offsets.len() as u32 - n_found;
-            pairs.push((centre, share * (1 + missing) as f64));
-            pairs.extend(counts.iter().map(|&(cell, count)| (cell, share * count as f64)));
+            pairs[0] = (centre, share * (1 + missing) as f64);
+            n_pairs = 1;
+            for &(cell, count) in &counts[..n_counts] {
+                pairs[n_pairs] = (cell, share * count as f64);
+                n_pairs += 1;
+            }
         }
         None if n_found > 0 => {
             let each = 1.0 / n_found as f64;
-            pairs.extend(counts.iter().map(|&(cell, count)| (cell, each * count as f64)));
+            for &(cell, count) in &counts[..n_counts] {
+                pairs[n_pairs] = (cell, each * count as f64);
+                n_pairs += 1;
+            }
         }
         None => {}
     }
-    (centre_cell, pairs)
+    weights.push_particle(&mut pairs[..n_pairs]);
+    centre_cell
 }
+
+/// Particles per parallel work unit (each builds its own weight list; lists are joined in order).
+const CHUNK: usize = 512;
 
 /// Maps particles (centres `positions` in m, `radii` in m) with the `divided` model. `hints` are
 /// the particles' cells from the previous step (empty slice when unknown).
@@ -185,24 +244,33 @@ pub fn map_divided(
     let offsets = unit_satellite_offsets();
     let hint_of = |index: usize| hints.get(index).copied().flatten();
     let shells = shell_radii();
-    let compute = |index: usize| particle_pairs(mesh, locator, &offsets, shells, &positions[index], radii[index], hint_of(index));
+    let map_chunk = |chunk: usize| {
+        let range = chunk * CHUNK..((chunk + 1) * CHUNK).min(positions.len());
+        let mut weights = ParticleCellWeights::new();
+        let centres: Vec<Option<usize>> = range
+            .map(|index| map_particle(mesh, locator, &offsets, shells, &positions[index], radii[index], hint_of(index), &mut weights))
+            .collect();
+        (weights, centres)
+    };
+    let n_chunks = positions.len().div_ceil(CHUNK);
     #[cfg(feature = "parallel")]
-    let per_particle: Vec<ParticlePairs> =
-        (0..positions.len()).into_par_iter().with_min_len(256).map(compute).collect();
+    let per_chunk: Vec<(ParticleCellWeights, Vec<Option<usize>>)> = (0..n_chunks).into_par_iter().map(map_chunk).collect();
     #[cfg(not(feature = "parallel"))]
-    let per_particle: Vec<ParticlePairs> = (0..positions.len()).map(compute).collect();
+    let per_chunk: Vec<(ParticleCellWeights, Vec<Option<usize>>)> = (0..n_chunks).map(map_chunk).collect();
 
     let mut weights = ParticleCellWeights::new();
     let mut centre_cells = Vec::with_capacity(positions.len());
+    for (chunk_weights, chunk_centres) in &per_chunk {
+        weights.append(chunk_weights);
+        centre_cells.extend_from_slice(chunk_centres);
+    }
     let mut unmapped_particles = Vec::new();
     let mut unmapped_volume = 0.0;
-    for (particle, (centre_cell, mut pairs)) in per_particle.into_iter().enumerate() {
-        centre_cells.push(centre_cell);
-        if pairs.is_empty() {
+    for particle in 0..positions.len() {
+        if weights.particle(particle).0.is_empty() {
             unmapped_particles.push(particle);
             unmapped_volume += sphere_volume(radii[particle]);
         }
-        weights.push_particle(&mut pairs);
     }
     let volumes: Vec<f64> = radii.iter().map(|&radius| sphere_volume(radius)).collect();
     let solid_volume = weights.scatter(&volumes, mesh.n_cells());

@@ -35,6 +35,15 @@ impl ParticleCellWeights {
         self.offsets.push(self.cells.len());
     }
 
+    /// Appends all particles of `other` after this list's (used to join lists built in parallel
+    /// over consecutive particle ranges, in order).
+    pub fn append(&mut self, other: &ParticleCellWeights) {
+        let shift = self.cells.len();
+        self.offsets.extend(other.offsets[1..].iter().map(|offset| offset + shift));
+        self.cells.extend_from_slice(&other.cells);
+        self.weights.extend_from_slice(&other.weights);
+    }
+
     /// Number of particles.
     pub fn n_particles(&self) -> usize {
         self.offsets.len() - 1
