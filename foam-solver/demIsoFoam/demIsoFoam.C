@@ -150,6 +150,9 @@ int main(int argc, char *argv[])
     #include "setInitialDeltaT.H"
 
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+    // For the message of an unstable step (stabilityCheck.H)
+    word lastWrittenTime = runTime.timeName();
+
     Info<< "\nStarting time loop\n" << endl;
 
     while (runTime.run())
@@ -220,7 +223,13 @@ int main(int argc, char *argv[])
             fluidSeconds += lap();
         }
 
+        #include "stabilityCheck.H"
+
         runTime.write();
+        if (runTime.writeTime())
+        {
+            lastWrittenTime = runTime.timeName();
+        }
 
         if (demParticles)
         {
