@@ -197,7 +197,9 @@ fn mesh_coupling_pipeline_conserves_and_bounds() {
     let lowest = mapped.void_fraction.iter().cloned().fold(f64::MAX, f64::min);
     println!("pipeline: relative volume error {relative:.2e}, min eps {lowest:.4}, moved {:.3e} m3", mapped.bounding.moved_volume);
     assert!(relative < 1e-12);
-    assert!(lowest >= eps_min - 1e-14 && mapped.void_fraction.iter().all(|e| *e <= 1.0 + 1e-14));
+    // eps <= 1 exactly: demIsoFoam stops on eps > 1 (exchangeFields.H), and a smoothed empty
+    // cell's round-off once gave 1.0000000000000002 there.
+    assert!(lowest >= eps_min - 1e-14 && mapped.void_fraction.iter().all(|e| *e <= 1.0));
     // Second step with the centre cells as hints gives the same field.
     let again = coupling.map_particles(&positions, &radii, &mapped.mapping.centre_cells).expect("maps");
     assert_eq!(again.void_fraction, mapped.void_fraction);

@@ -151,7 +151,12 @@ pub fn bound_solid_volume(mesh: &FoamMesh, solid_volume: &mut [f64], eps_min: f6
     Ok(report)
 }
 
-/// Void fraction per cell from the solid volume per cell: 1 - solid / V.
+/// Void fraction per cell from the solid volume per cell: 1 - solid / V, at most 1.
+///
+/// A smoothed solid volume may be negative by round-off (within the bounding's 1e-14 slack) in
+/// cells without particles; 1 - solid/V would then exceed 1 by an ulp, which the solver rightly
+/// refuses (it stopped a Goldschmidt run at eps = 1.0000000000000002). Such a cell is given
+/// eps = 1: the volume this ignores is below 1e-14 of the cell's.
 pub fn void_fraction_from_solid(mesh: &FoamMesh, solid_volume: &[f64]) -> Vec<f64> {
-    solid_volume.iter().zip(mesh.cell_volumes()).map(|(solid, volume)| 1.0 - solid / volume).collect()
+    solid_volume.iter().zip(mesh.cell_volumes()).map(|(solid, volume)| (1.0 - solid / volume).min(1.0)).collect()
 }
