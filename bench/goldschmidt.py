@@ -52,6 +52,7 @@ GRAVITY = 9.81                  # m/s2
 BED_AREA = 0.015 * 0.150        # m2, the bottom patch (15 x 150 mm)
 PHYSICS_INTERVAL = 0.05         # s
 LONG_AVERAGE_FROM = 0.3         # s
+SMOOTHING_OFF = [False]         # --no-smoothing
 
 FUNCTIONS = """
 functions
@@ -153,6 +154,8 @@ def prepare_demisofoam(work, end_time, suffix=""):
     run_quietly(["blockMesh"], case, "log.blockMesh")
     set_entry(case, "controlDict", "endTime", end_time)
     set_entry(case, "controlDict", "writeInterval", end_time)
+    if SMOOTHING_OFF[0]:
+        run_quietly(["foamDictionary", "-entry", "smoothing/type", "-set", "none", "constant/demProperties"], case, "log.foamDictionary")
     return case
 
 
@@ -363,6 +366,7 @@ def main():
     parser.add_argument("--threads", default="1", help="rayon threads of demIsoFoam, or a list such as 1,2 (one run each; default 1)")
     parser.add_argument("--compare", nargs=2, metavar=("DPMFOAM_CASE", "DEMISOFOAM_CASE"),
                         help="only compare the pressure drops of two finished runs (over their common time range)")
+    parser.add_argument("--no-smoothing", action="store_true", help="demIsoFoam with smoothing type none (divided mapping alone)")
     parser.add_argument("--work", help="scratch directory (default: a new one under /tmp)")
     parser.add_argument("--keep", action="store_true", help="keep the scratch directory")
     args = parser.parse_args()
@@ -370,6 +374,7 @@ def main():
         args.threads = [int(t) for t in args.threads.split(",")]
     except ValueError:
         fail(f"--threads {args.threads}: give a thread count or a comma-separated list (e.g. 1,2)")
+    SMOOTHING_OFF[0] = args.no_smoothing
     if args.compare:
         compare_pressure_drop(args.compare[0], args.compare[1], PHYSICS_INTERVAL, os.path.dirname(os.path.abspath(args.compare[1])))
         return
