@@ -65,14 +65,15 @@ def test_case_opens_in_paraview(foam, tmp_path):
     open(foam_file, "w").close()
     series = os.path.join(case, "particles", "particles.vtp.series")
     png = os.path.join(case, "particleDamBreak.png")
-    result = subprocess.run(
-        ["xvfb-run", "-a", "pvbatch", os.path.join(TESTS, "paraview_open_case.py"), foam_file, series, png],
-        env=foam.env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    command = ["xvfb-run", "-a", "pvbatch", os.path.join(TESTS, "paraview_open_case.py"), foam_file, series, png]
+    result = subprocess.run(command, env=foam.env, capture_output=True, text=True, timeout=600)
     output = result.stdout + result.stderr
+    if result.returncode != 0 and "PARAVIEW_RESULT" not in output:
+        # Seen once, on the first pvbatch run right after installing xvfb: SIGABRT while the X
+        # server started (never again in 10 runs). One more attempt; a real failure fails twice.
+        print(f"pvbatch attempt 1 failed (status {result.returncode}), retrying:\n{output[-1500:]}")
+        result = subprocess.run(command, env=foam.env, capture_output=True, text=True, timeout=600)
+        output = "(attempt 2)\n" + result.stdout + result.stderr
     with open(os.path.join(case, "log.pvbatch"), "w") as handle:
         handle.write(output)
     lines = [line for line in output.splitlines() if line.startswith("PARAVIEW_RESULT ")]
