@@ -79,3 +79,38 @@ def test_absurd_time_step_stops_before_writing(foam, tmp_path):
     reference = DELTA_T * np.max(np.abs(u[:, 0]) + np.abs(u[:, 1])) / DX
     assert 0.5 < before / reference < 2.0, (before, reference)
     assert before > 10, "the test must start the failing step far beyond Courant number 1"
+
+
+def test_dem_blow_up_stops_the_same_way(foam, tmp_path):
+    """The DEM side's blow-up (rust-dem's BlowUp error: an overlap above 0.1
+    d) goes through the same path: a FatalError naming the time and the
+    DEM's likely cause, before anything of the step is written. Beads thrown
+    at the floor at 200 m/s overlap it by about 0.15 d in the first DEM
+    sub-step (24 us: 200 m/s x 24 us = 4.8 mm > d)."""
+    case = copy_case(os.path.join(CASES, "particleDamBreak"), str(tmp_path / "particleDamBreak"))
+    control = os.path.join(case, "system", "controlDict")
+    set_entry(control, "adjustTimeStep", "no")
+    set_entry(control, "writeControl", "timeStep")
+    set_entry(control, "writeInterval", "1")
+    set_entry(control, "endTime", "0.01")
+    path = os.path.join(case, "constant", "demProperties")
+    with open(path) as handle:
+        text = handle.read()
+    assert "        material    glass;\n" in text
+    with open(path, "w") as handle:
+        handle.write(text.replace("        material    glass;\n",
+                                  "        material    glass;\n        velocity    (0 -200 0);\n", 1))
+    foam.restore0(case)
+    foam.run(case, "blockMesh")
+    foam.run(case, "setFields")
+    log = foam.run(case, "demIsoFoam", expect_failure=True)
+
+    message = log[log.index("FOAM FATAL ERROR"):]
+    assert "dem-bridge: the particle step at time 0.0005 failed" in message
+    assert "DEM run stopped at step 1" in message
+    assert "of the diameter, above the limit 0.1" in message
+    assert "likely cause:" in message and "particle too fast" in message
+    # nothing of the step written: no time directory, only the initial particle frame
+    assert time_dirs(case) == []
+    assert sorted(os.listdir(os.path.join(case, "particles"))) == ["particles.vtp.series", "particles_000000.vtp"]
+    assert os.path.isfile(os.path.join(case, "0", "dem", "restart.bin"))
