@@ -6,8 +6,8 @@ The case: 2,250 glass beads of 1 mm (2,500 kg/m3) in a column 30 mm wide,
 3 mm deep and 120 mm high (10 x 42 x 1 cells: 3 mm = 3 d_p, except three
 rows of 1 mm at the distributor, see the case's blockMeshDict), air (1.2
 kg/m3, nu 1.5e-5 m2/s) entering through the bottom at a prescribed
-superficial velocity (inlet voidfraction fixed at 1, so the inlet flux is
-U_inlet . S), p_rgh = 0 at the top. Single-phase: a gas-solid scene needs no
+superficial velocity (interstitialInletVelocity: U_b = U_inlet / eps_b with
+eps zeroGradient, so the inlet flux is U_inlet . S), p_rgh = 0 at the top. Single-phase: a gas-solid scene needs no
 VoF phase (transportProperties without `phases`). Particle walls everywhere,
 frictionless (wallMaterial smoothWall), so the side walls carry none of the
 bed's weight; the gas slips along the side walls, so no gas-wall shear enters
@@ -37,19 +37,26 @@ N m_p g (1 - rho_f/rho_p) / A (Kunii & Levenspiel, Fluidization Engineering,
 2nd ed., ch. 3), up to what the distributor and walls carry and the change
 of the bed's momentum over the averaging window.
 
-Figures (this machine, shared by four jobs; demIsoFoam CPU seconds):
-  (a) dp 162.3 Pa, Ergun 175.4 Pa: 0.925 (36 s);
-  (b) mean dp 307.1 Pa, buoyant weight 320.9 Pa: 0.957; the gas leaves
-      16.47 Pa of it, the distributor carries 16.46 Pa (92 s, one run for
-      b1 and b2). (b2) is marked xfail with that figure: NOT MET.
-Variants run while writing this test (same analysis, 0.3 - 0.8 s):
+Figures (this machine, shared by four jobs; demIsoFoam CPU seconds), after
+pEqn.H's boundary gradient next to particle cells (the adjacent cell's
+n.grad(p_rgh)) and the interstitial inlet with eps zeroGradient:
+  (a) dp 164.4 Pa, Ergun 175.8 Pa: 0.935 (36 s); eps U in the first cell
+      row 0.4001 m/s of 0.4 (it was 0.354 before the boundary fix);
+  (b) mean dp 314.4 Pa, buoyant weight 320.9 Pa: 0.980; rms fluctuation
+      46 Pa; the gas leaves 13.4 Pa (4.2 %), the distributor carries 12.7 Pa
+      (4.0 %), the bed's momentum change 6.9 Pa (97 s, one run for b1, b2).
+      (b2) passes on this window but stays xfail: see its reason.
+Before the boundary fix (inlet eps fixed at 1, no drag in the inlet face's
+gradient): (a) 0.925, (b) 0.957 with 5.1 % on the distributor.
+Variants run before the fix (same analysis, 0.3 - 0.8 s):
   bottom rows 0.5 mm instead of 1 mm: 0.972, distributor 3.6 % (129 s);
   column 60 mm wide, 4,500 beads: 0.960, distributor 4.0 % (194 s);
   uniform 3 mm rows: 0.91 (the first row's missing drag, see cases/README.md).
   Di Felice instead of Gidaspow in (a): 137.7 Pa = 0.785 of Ergun (Di Felice's
   own model-A value for that bed, 149 Pa, is 15 % below Ergun's).
 So the weight the gas does not carry rests on the distributor: a layer of
-beads at the inlet that stays packed (fewer with finer inlet rows).
+beads at the inlet that stays packed (fewer with finer inlet rows); after
+the fix it is 4.0 %, still there, and not understood yet.
 """
 
 import json
@@ -348,12 +355,10 @@ def test_fluidized_bed_weight_not_carried_by_the_gas_is_on_the_distributor(fluid
 
 
 @pytest.mark.xfail(
-    reason="measured 0.957 of the buoyant weight (307.1 Pa of 320.9 Pa over 0.3-0.8 s; 0.965 in an "
-    "earlier run with 0.1 s output): the distributor carries 5.1 % of the weight (16.5 Pa, from the "
-    "DEM overlaps, test b1: the momentum balance closes). A layer of beads at the inlet stays packed: "
-    "the first cell row above the inlet gets about half its drag and pressure-gradient force (the "
-    "inlet face's fixedFluxPressure gradient holds no drag; cases/README.md, fluidizedBed); 0.5 mm "
-    "inlet rows give 0.972, a 60 mm column 0.960",
+    reason="not shown to hold beyond one window: 0.980 of the buoyant weight over 0.3-0.8 s (314.4 Pa "
+    "of 320.9 Pa), but 4.0 % of the weight rests on the distributor (12.7 Pa, test b1) and the window "
+    "holds two slug cycles (rms 46 Pa, bed momentum change 6.9 Pa): the long-run mean is nearer "
+    "0.96. Before pEqn.H's boundary-gradient fix it was 0.957 with 5.1 % on the distributor",
     strict=False,
 )
 def test_fluidized_bed_pressure_drop_equals_bed_weight(fluidized):

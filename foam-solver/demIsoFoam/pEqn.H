@@ -64,6 +64,54 @@
 
     phiHbyA += phig;
 
+    // constrainPressure sets snGrad(p_rgh) on a fixedFluxPressure patch from
+    // phiHbyA and U_b alone, where the particles' force is absent: the half
+    // cell between the patch and the first cell centre then carried no
+    // pressure drop, and a bed on an inlet got about half its drag in the
+    // first cell row (tests/test_fluidized_bed.py). Next to cells that hold
+    // particles (Ksl > 0) the boundary gradient is instead the adjacent
+    // cell's own n.grad(p_rgh), lagged by one corrector: its fixed point is
+    // the gradient the cell's momentum balance holds, drag included. The
+    // difference enters through phiHbyA, so the boundary flux stays
+    // eps_b U_b.S_f. Without particles nothing changes.
+    {
+        const volVectorField gradPrgh(fvc::grad(p_rgh));
+
+        forAll(p_rgh.boundaryField(), patchi)
+        {
+            if
+            (
+                !isA<fixedFluxPressureFvPatchScalarField>
+                (
+                    p_rgh.boundaryField()[patchi]
+                )
+            )
+            {
+                continue;
+            }
+
+            const labelUList& faceCells =
+                mesh.boundary()[patchi].faceCells();
+            const vectorField& Sfp = mesh.Sf().boundaryField()[patchi];
+            const scalarField& epsp = voidfractionf.boundaryField()[patchi];
+            const scalarField& rAUfp = rAUf.boundaryField()[patchi];
+            const scalarField& phigp = phig.boundaryField()[patchi];
+            scalarField& phiHbyAp = phiHbyA.boundaryFieldRef()[patchi];
+
+            forAll(phiHbyAp, facei)
+            {
+                const label celli = faceCells[facei];
+                if (Ksl[celli] > 0)
+                {
+                    phiHbyAp[facei] +=
+                        epsp[facei]*rAUfp[facei]
+                       *(gradPrgh[celli] & Sfp[facei])
+                      - phigp[facei];
+                }
+            }
+        }
+    }
+
     // Interstitial face diffusivity of p_rgh; the boundary gradient makes
     // the boundary flux U_b.S_f
     surfaceScalarField epsRAUf("rAUf", voidfractionf*rAUf);
