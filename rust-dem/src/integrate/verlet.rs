@@ -111,8 +111,39 @@ pub struct DriftInputs<'a> {
 /// Half kick and drift of one range of particles (`x`, `v`, `w` and the inputs are the same
 /// range): v += half_dt (F/m + g), w += half_dt T/I, x += dt v. The one implementation of the
 /// first half of a step, used by [`kick_drift`] and by the force pass that fuses it in.
-#[inline]
 pub fn kick_drift_range(
+    x: &mut [Vector3<f64>],
+    v: &mut [Vector3<f64>],
+    w: &mut [Vector3<f64>],
+    inputs: &DriftInputs,
+    half_dt: f64,
+    dt: f64,
+    gravity: Vector3<f64>,
+) -> DriftReport {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        /// The same loop compiled for AVX2 (three-operand forms; `fma` is not enabled, so the
+        /// bits are the baseline's).
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(
+            x: &mut [Vector3<f64>],
+            v: &mut [Vector3<f64>],
+            w: &mut [Vector3<f64>],
+            inputs: &DriftInputs,
+            half_dt: f64,
+            dt: f64,
+            gravity: Vector3<f64>,
+        ) -> DriftReport {
+            kick_drift_body(x, v, w, inputs, half_dt, dt, gravity)
+        }
+        // SAFETY: the processor supports AVX2 (checked just above).
+        return unsafe { avx2(x, v, w, inputs, half_dt, dt, gravity) };
+    }
+    kick_drift_body(x, v, w, inputs, half_dt, dt, gravity)
+}
+
+#[inline(always)]
+fn kick_drift_body(
     x: &mut [Vector3<f64>],
     v: &mut [Vector3<f64>],
     w: &mut [Vector3<f64>],
@@ -177,9 +208,38 @@ fn displacement_squared(x: &Vector3<f64>, r: &[f32; 3]) -> f64 {
 /// loop uses it to know, before the next step, that its drift cannot trigger a neighbour
 /// rebuild, and then fuses that drift into the force pass. The first value is false if a
 /// kicked velocity is not finite.
-#[allow(clippy::too_many_arguments)]
-#[inline]
 pub fn kick_and_predict_range(
+    x: &[Vector3<f64>],
+    v: &mut [Vector3<f64>],
+    w: &mut [Vector3<f64>],
+    inputs: &DriftInputs,
+    half_dt: f64,
+    dt: f64,
+    gravity: Vector3<f64>,
+) -> (bool, DriftReport) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        /// The same loop compiled for AVX2 (no `fma`: the baseline's bits).
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(
+            x: &[Vector3<f64>],
+            v: &mut [Vector3<f64>],
+            w: &mut [Vector3<f64>],
+            inputs: &DriftInputs,
+            half_dt: f64,
+            dt: f64,
+            gravity: Vector3<f64>,
+        ) -> (bool, DriftReport) {
+            kick_and_predict_body(x, v, w, inputs, half_dt, dt, gravity)
+        }
+        // SAFETY: the processor supports AVX2 (checked just above).
+        return unsafe { avx2(x, v, w, inputs, half_dt, dt, gravity) };
+    }
+    kick_and_predict_body(x, v, w, inputs, half_dt, dt, gravity)
+}
+
+#[inline(always)]
+fn kick_and_predict_body(
     x: &[Vector3<f64>],
     v: &mut [Vector3<f64>],
     w: &mut [Vector3<f64>],
