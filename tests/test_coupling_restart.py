@@ -10,8 +10,8 @@ last Ksl was built from), and the particle series (VTP files and the
 T = 0.02 s = 40 steps of 0.5 ms, or about 20 adjustable steps.
 
 What made the fluid restart inexact before, and what demIsoFoam does now
-(found while writing this test; figures on this case, 20 steps after the
-restart at 0.01 s, writePrecision 17):
+(found while writing this test; figures on this case, 10 steps after a
+restart at 0.005 s, writePrecision 17):
   - the initial CorrectPhi projected the phi read at the restart time again
     (pcorr to 1e-10 against p_rgh's 1e-7): max |dphi| 3.8e-10 of 4.8e-5
     m3/s, grown to max |dU| = 4.8e-6 m/s, max |dp_rgh| = 1.4e-3 Pa,
@@ -21,7 +21,7 @@ restart at 0.01 s, writePrecision 17):
   - phi.oldTime() was created only in the first pEqn of a restarted run,
     after exchangeFields.H had projected phi onto d(eps)/dt, so ddtCorr saw
     the new flux as the old one (with particles max |dU| = 5.5e-2 m/s after
-    20 steps). It is now held from the start (demIsoFoam.C);
+    10 steps). It is now held from the start (demIsoFoam.C);
   - the time value restarted from the directory name (0.005 instead of the
     0.00500000000000000097 the run reached), an ulp off in every later time
     value (and so in the VTP files). restoreTimeValue.H continues from
@@ -177,8 +177,9 @@ def test_fluid_restart_side_by_side_with_interIsoFoam(foam, tmp_path):
     """The same comparison for the fluid alone (no demProperties), demIsoFoam
     and OpenFOAM's interIsoFoam on the same case and steps. interIsoFoam
     re-projects the phi it reads at the restart (its initCorrectPhi.H), so
-    its restart differs: measured max |dU| = 4.8e-6 m/s, |dp_rgh| = 1.4e-3
-    Pa, |dalpha| = 8.6e-7 at T; demIsoFoam's must be zero. The interIsoFoam
+    its restart differs: measured max |dU| = 4.6e-6 m/s, |dp_rgh| = 1.7e-3
+    Pa, |dalpha| = 1.5e-6 at T (20 steps after the restart); demIsoFoam's
+    must be zero. The interIsoFoam
     figure shows the comparison is sensitive to a one-step change of 4e-10
     in phi."""
     dem_whole, dem_halves, _ = _whole_and_halves(

@@ -35,3 +35,19 @@
         runTime.setTime(storedValue, runTime.timeIndex());
     }
 }
+
+// Fields written in ascii with fewer than 17 significant digits do not read
+// back as the doubles the run held, so a restart from them continues only
+// approximately (tests/test_coupling_restart.py uses 17 digits and binary)
+if
+(
+    runTime.writeFormat() == IOstream::ASCII
+ && IOstream::defaultPrecision() < 17
+)
+{
+    Info<< "Note: system/controlDict has writeFormat ascii with"
+        << " writePrecision " << IOstream::defaultPrecision()
+        << ": a restart from these time directories continues only"
+        << " approximately (writePrecision 17 or writeFormat binary restart"
+        << " bit for bit)" << nl << endl;
+}
