@@ -244,7 +244,10 @@ int main(int argc, char *argv[])
                 << ' ' << interfaceSeconds << ' ' << fluidSeconds
                 << ' ' << demReport.momentum_mismatch
                 << ' ' << demReport.void_fraction_min
-                << ' ' << demReport.void_fraction_max << endl;
+                << ' ' << demReport.void_fraction_max
+                << ' ' << demReport.wall_force[0]
+                << ' ' << demReport.wall_force[1]
+                << ' ' << demReport.wall_force[2] << endl;
 
             // The VTP series at the particle output times (particleWriteInterval,
             // default the fluid's write times); the restart state always with
