@@ -626,4 +626,31 @@ mod tests {
         let error = coupling.set_particles(&bad_wall, ".", "").expect_err("unknown patch");
         assert!(error.0.contains("'lid'; valid choices (mesh patches): xMin"), "{error}");
     }
+
+    #[test]
+    fn write_output_skips_the_part_whose_path_is_empty() {
+        // demIsoFoam writes the VTP series at the particle output times and the restart state at
+        // the fluid's write times; an empty path leaves that part out.
+        let mut coupling = coupling_on_box("twoWay");
+        coupling.set_particles(&setup(&[], "glass"), ".", "").expect("particles");
+        let directory = std::env::temp_dir().join(format!("dem-bridge-write-output-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&directory);
+        let series = directory.join("particles");
+        let restart = directory.join("0.1").join("dem").join("restart.bin");
+        let (series_str, restart_str) = (series.to_string_lossy().to_string(), restart.to_string_lossy().to_string());
+
+        coupling.write_output(0.0, &series_str, "").expect("series only");
+        assert!(series.join("particles_000000.vtp").is_file());
+        assert!(!restart.exists(), "no restart state without a restart path");
+
+        coupling.write_output(0.1, "", &restart_str).expect("restart only");
+        assert!(restart.is_file());
+        assert!(!series.join("particles_000001.vtp").exists(), "no VTP without a series path");
+
+        coupling.write_output(0.2, &series_str, &restart_str).expect("both");
+        assert!(series.join("particles_000001.vtp").is_file());
+        let index = std::fs::read_to_string(series.join("particles.vtp.series")).expect("series index");
+        assert_eq!(index.matches("\"name\"").count(), 2, "{index}");
+        let _ = std::fs::remove_dir_all(&directory);
+    }
 }
