@@ -46,6 +46,7 @@ fn main() {
         }
         i += 2;
     }
+    #[cfg(feature = "parallel")]
     rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().expect("thread pool");
 
     let spec = BoxMeshSpec::regular([2, 30, 90], Vector3::new(-0.0075, -0.075, 0.0), Vector3::new(0.0075, 0.075, 0.45));
