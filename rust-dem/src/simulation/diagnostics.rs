@@ -31,6 +31,8 @@ impl Simulation {
 
     /// Mutable walls (e.g. to change a velocity).
     pub fn walls_mut(&mut self) -> &mut crate::walls::Walls {
+        // The wall candidate lists may no longer match the walls.
+        self.wall_candidates.valid = false;
         &mut self.walls
     }
 
@@ -192,7 +194,13 @@ impl Simulation {
             .chain(self.wall_history_next_ref())
             .map(|v| v.capacity() * std::mem::size_of::<super::wall_forces::WallHistoryEntry>())
             .sum();
-        self.store.memory_bytes() + self.neighbours.memory_bytes() + walls
+        self.store.memory_bytes() + self.neighbours.memory_bytes() + walls + self.wall_candidates.memory_bytes()
+    }
+
+    /// Bytes of the wall candidate lists (part of [`Simulation::memory_bytes`]) and the number
+    /// of triangles they list.
+    pub fn wall_candidate_memory(&self) -> (usize, usize) {
+        (self.wall_candidates.memory_bytes(), self.wall_candidates.listed())
     }
 
     /// [`Simulation::memory_bytes`] divided by the number of particles.

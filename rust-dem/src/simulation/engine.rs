@@ -24,6 +24,7 @@ use rayon::prelude::*;
 
 use super::pair_forces::{OverlapRecord, PairPass, ParticleView};
 use super::settings::DemSettings;
+use super::wall_candidates::WallCandidates;
 use super::wall_forces::{describe_wall, for_each_wall_contact, wall_speed, WallHistoryEntry, WallPass};
 use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
@@ -56,6 +57,14 @@ pub struct Simulation {
     pub(crate) near_wall: Vec<u64>,
     /// Largest distance any wall has moved since the last neighbour build, m.
     pub(crate) wall_travel: f64,
+    /// Mesh triangles each particle may touch before the next neighbour build (not stored in
+    /// restart files: rebuilt from the state when needed).
+    #[serde(skip)]
+    pub(crate) wall_candidates: WallCandidates,
+    /// Search the mesh bins at every step instead of using `wall_candidates` (reference path
+    /// for tests and benchmarks; same bits).
+    #[serde(skip)]
+    pub(crate) brute_force_walls: bool,
     /// What the next step's first half kick and drift will report, computed by the last
     /// step's final half kick from the same values; `None` when unknown or when anything may
     /// have changed since (every `&mut` access other than [`Simulation::step`] clears it).
@@ -433,6 +442,8 @@ impl Simulation {
             last_overlap: OverlapRecord::default(),
             near_wall: Vec::new(),
             wall_travel: 0.0,
+            wall_candidates: WallCandidates::default(),
+            brute_force_walls: false,
             next_drift: None,
             stage_times: StageTimes::default(),
         };
@@ -567,6 +578,15 @@ impl Simulation {
         &self.wall_history_next
     }
 
+    /// Chooses the particle-wall search: `true` (the default) tests each particle against the
+    /// mesh triangles listed for it at the last neighbour build, `false` searches the mesh bins
+    /// at every step (the reference path, kept for verification and benchmarks). Both give the
+    /// same contacts and the same bits.
+    pub fn set_wall_candidate_lists(&mut self, on: bool) {
+        self.brute_force_walls = !on;
+        self.wall_candidates.valid = false;
+    }
+
     fn max_wall_speed(&self) -> f64 {
         let planes = self.walls.planes.iter().map(|p| p.velocity.norm());
         let meshes = self.walls.meshes.iter().map(|m| m.velocity.norm());
@@ -575,21 +595,26 @@ impl Simulation {
 
     fn rebuild_neighbours(&mut self) {
         self.neighbours.rebuild(&mut self.store);
-        // Particles within the skin of a wall (a particle and a wall each move less than half
-        // the skin before the next rebuild, so no other particle can reach a wall until then).
-        let n = self.store.len();
-        self.near_wall.clear();
-        self.near_wall.resize(n.div_ceil(64), 0);
+        // Particles within the skin of a wall, and the mesh triangles within the skin of each
+        // (a particle and a wall each move less than half the skin before the next rebuild, so
+        // no other particle or triangle can come into contact until then).
         self.wall_travel = 0.0;
-        if !self.walls.is_empty() {
+        let skin = self.neighbours.skin;
+        if self.brute_force_walls {
+            // The reference path: the walls' own search for the near-wall bits, no lists.
+            self.wall_candidates.clear();
+            let n = self.store.len();
+            self.near_wall.clear();
+            self.near_wall.resize(n.div_ceil(64), 0);
             let mut buffer = Vec::new();
-            let skin = self.neighbours.skin;
             for i in 0..n {
                 self.walls.contacts(&self.store.position[i], self.store.radius[i] + skin, &mut buffer);
                 if !buffer.is_empty() {
                     self.near_wall[i / 64] |= 1 << (i % 64);
                 }
             }
+        } else {
+            self.wall_candidates.rebuild(&self.walls, &self.store.position, &self.store.radius, skin, &mut self.near_wall);
         }
         // Carry the wall history through the reorder and into the new chunks.
         let old_to_new = self.neighbours.last_old_to_new();
@@ -627,6 +652,11 @@ impl Simulation {
     /// a chunk's data is still in cache when its second task runs (one sweep over memory per
     /// step instead of two, plus the drift's); the bits are the same.
     fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>, drift: bool) -> bool {
+        if !self.brute_force_walls && !self.wall_candidates.matches(&self.walls, self.store.len()) {
+            let s = &self.store;
+            self.wall_candidates.refresh(&self.walls, &s.position, &s.radius, self.neighbours.skin, &self.near_wall);
+        }
+        let use_candidates = !self.brute_force_walls && self.wall_candidates.matches(&self.walls, self.store.len());
         let gravity = kick.map_or(self.settings.gravity, |k| k.1);
         let ParticleStore {
             position,
@@ -661,6 +691,7 @@ impl Simulation {
             table: &self.table,
             dt: self.dt,
             near_wall: &self.near_wall,
+            candidates: if use_candidates { Some(&self.wall_candidates) } else { None },
         };
         let context = TaskContext {
             pair_pass: &pair_pass,

@@ -6,6 +6,7 @@ mod engine;
 mod pair_forces;
 mod pair_forces_two_lane;
 mod settings;
+mod wall_candidates;
 mod wall_forces;
 
 pub use engine::{Simulation, StageTimes};

@@ -1,7 +1,8 @@
 //! Particle-wall contact forces and the per-particle wall contact history.
 //!
-//! Every step each particle asks the walls for its contacts (a plane test per plane; meshes use
-//! their own search). The history of a contact is keyed by (particle, wall feature key) and kept
+//! Every step each particle marked near a wall asks the walls for its contacts (a plane test per
+//! plane; meshes test the particle's candidate triangles of the last neighbour rebuild, or search
+//! their bins). The history of a contact is keyed by (particle, wall feature key) and kept
 //! in per-chunk lists sorted by particle index, so a chunk task reads its old list and writes its
 //! new one without touching any other chunk's data. Only contacts with a non-zero history are
 //! stored, so a frictionless run stores nothing and a bed stores about one entry per particle
@@ -11,6 +12,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::pair_forces::{OverlapRecord, ParticleView};
+use super::wall_candidates::WallCandidates;
 use crate::contact::{ContactGeometry, ContactHistory, ContactModel, PairTable, RollingModel};
 use crate::walls::{WallContact, Walls};
 
@@ -81,6 +83,9 @@ pub struct WallPass<'a> {
     /// One bit per particle: set when the particle was within the skin of some wall at the last
     /// neighbour build; only those particles are tested against the walls.
     pub near_wall: &'a [u64],
+    /// Candidate triangles per particle (see [`super::wall_candidates`]); `None`: search the
+    /// mesh bins (the reference path, same bits).
+    pub(crate) candidates: Option<&'a WallCandidates>,
 }
 
 impl WallPass<'_> {
@@ -126,7 +131,11 @@ impl WallPass<'_> {
             let ri = p.radius[i];
             let mut fi = Vector3::zeros();
             let mut ti = Vector3::zeros();
-            for_each_wall_contact(self.walls, &xi, ri, &mut buffer, |contact| {
+            match self.candidates {
+                Some(candidates) => candidates.contacts(self.walls, i, &xi, ri, &mut buffer),
+                None => self.walls.contacts(&xi, ri, &mut buffer),
+            }
+            for contact in buffer.iter() {
                 let mut history = own
                     .iter()
                     .find(|e| e.feature == contact.feature)
@@ -166,7 +175,7 @@ impl WallPass<'_> {
                         wall: Some((contact.feature >> 32) as usize),
                     };
                 }
-            });
+            }
             force[i - base] += fi;
             torque[i - base] += ti;
         }

@@ -317,6 +317,51 @@ impl TriangleMesh {
         out: &mut Vec<WallContact>,
     ) {
         let start = out.len();
+        self.visit_near_triangles(centre, radius, |t| {
+            if let Some(c) = self.triangle_candidate(t, centre, radius) {
+                out.push(c);
+            }
+        });
+        self.filter_contacts(wall_index, start, out);
+    }
+
+    /// Appends to `out` the indices of the triangles within `radius` (m) of `centre` (those that
+    /// give [`TriangleMesh::append_contacts`] a candidate for a sphere of that radius), in the
+    /// order the bins visit them.
+    pub fn append_near_triangles(&self, centre: &Vector3<f64>, radius: f64, out: &mut Vec<u32>) {
+        self.visit_near_triangles(centre, radius, |t| {
+            if self.triangle_candidate(t, centre, radius).is_some() {
+                out.push(t);
+            }
+        });
+    }
+
+    /// [`TriangleMesh::append_contacts`] restricted to the triangles `candidates` (indices,
+    /// each at most once). When `candidates` holds every triangle within `radius` of `centre`
+    /// (e.g. the list of [`TriangleMesh::append_near_triangles`] for a larger radius at a nearby
+    /// position), the contacts are the same, in the same order, to the bit: the filter sorts the
+    /// candidates by a total order (kind, overlap, triangle index), so the order of the list
+    /// does not matter.
+    pub fn append_contacts_from(
+        &self,
+        wall_index: u32,
+        candidates: &[u32],
+        centre: &Vector3<f64>,
+        radius: f64,
+        out: &mut Vec<WallContact>,
+    ) {
+        let start = out.len();
+        for &t in candidates {
+            if let Some(c) = self.triangle_candidate(t, centre, radius) {
+                out.push(c);
+            }
+        }
+        self.filter_contacts(wall_index, start, out);
+    }
+
+    /// Calls `visit` once for every triangle whose bins overlap the bounding box of the sphere.
+    #[inline]
+    fn visit_near_triangles(&self, centre: &Vector3<f64>, radius: f64, mut visit: impl FnMut(u32)) {
         let bins = &self.bins;
         let mut query = [0u32; 6];
         for k in 0..3 {
@@ -341,13 +386,16 @@ impl TriangleMesh {
                         if x != r[0].max(query[0]) || y != r[1].max(query[1]) || z != r[2].max(query[2]) {
                             continue;
                         }
-                        if let Some(c) = self.triangle_candidate(t, centre, radius) {
-                            out.push(c);
-                        }
+                        visit(t);
                     }
                 }
             }
         }
+    }
+
+    /// Sorts and filters the candidates `out[start..]` (feature = triangle index) into contacts
+    /// as described in the module docs and sets their history keys.
+    fn filter_contacts(&self, wall_index: u32, start: usize, out: &mut Vec<WallContact>) {
         let candidates = &mut out[start..];
         // `feature` holds the triangle index until the filter is done.
         candidates.sort_by(|p, q| {
