@@ -83,7 +83,7 @@ impl WallCandidates {
                 self.push_particle(walls, &position[i], radius[i] + 2.0 * skin);
             } else {
                 let end = *self.offsets.last().unwrap_or(&0);
-                self.offsets.extend(std::iter::repeat(end).take(self.meshes));
+                self.offsets.extend(std::iter::repeat_n(end, self.meshes));
             }
         }
         self.finish();
