@@ -74,6 +74,26 @@
     // the gradient the cell's momentum balance holds, drag included. The
     // difference enters through phiHbyA, so the boundary flux stays
     // eps_b U_b.S_f. Without particles nothing changes.
+    // The whole-mesh gradient only when some such face exists anywhere (a
+    // pure VoF run, or particles away from these patches, pays nothing);
+    // reduced, because fvc::grad exchanges processor patches.
+    bool particlesAtPressurePatch = false;
+    forAll(p_rgh.boundaryField(), patchi)
+    {
+        if (isA<fixedFluxPressureFvPatchScalarField>(p_rgh.boundaryField()[patchi]))
+        {
+            for (const label celli : mesh.boundary()[patchi].faceCells())
+            {
+                if (Ksl[celli] > 0)
+                {
+                    particlesAtPressurePatch = true;
+                    break;
+                }
+            }
+        }
+    }
+
+    if (returnReduce(particlesAtPressurePatch, orOp<bool>()))
     {
         const volVectorField gradPrgh(fvc::grad(p_rgh));
 
