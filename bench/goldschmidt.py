@@ -53,6 +53,7 @@ BED_AREA = 0.015 * 0.150        # m2, the bottom patch (15 x 150 mm)
 PHYSICS_INTERVAL = 0.05         # s
 LONG_AVERAGE_FROM = 0.3         # s
 SMOOTHING_OFF = [False]         # --no-smoothing
+SHIFT = [0.0]                   # --shift DX (m)
 
 FUNCTIONS = """
 functions
@@ -117,6 +118,26 @@ def count_positions(path):
     return len(re.findall(r"^\s*\(\s*[-+0-9.eE]+\s+[-+0-9.eE]+\s+[-+0-9.eE]+\s*\)", text, re.M))
 
 
+def shift_positions(case):
+    """--shift: every particle of constant/kinematicCloudPositions(.gz) moved by SHIFT in x. The
+    tutorial's lattice puts a fifth of the particles exactly on the faces between the two cells
+    across the depth (x = 0), where the cell a particle is counted in is a tie; a shift of 1e-6 m
+    decides every tie one way, in both codes alike."""
+    path = os.path.join(case, "constant", "kinematicCloudPositions")
+    compressed = os.path.exists(path + ".gz")
+    with (gzip.open(path + ".gz", "rt") if compressed else open(path)) as f:
+        text = f.read()
+    text, count = re.subn(
+        r"^(\s*\(\s*)([-+0-9.eE]+)(\s+[-+0-9.eE]+\s+[-+0-9.eE]+\s*\))",
+        lambda m: f"{m.group(1)}{float(m.group(2)) + SHIFT[0]:.12g}{m.group(3)}", text, flags=re.M)
+    if count == 0:
+        fail(f"{path}: no positions found to shift")
+    if compressed:
+        os.remove(path + ".gz")
+    with open(path, "w") as f:
+        f.write(text)
+
+
 def prepare_dpmfoam(work, end_time, with_functions):
     case = os.path.join(work, "DPMFoam-Goldschmidt")
     shutil.copytree(TUTORIAL, case)
@@ -124,6 +145,8 @@ def prepare_dpmfoam(work, end_time, with_functions):
         for name in dirs + files:
             os.chmod(os.path.join(root, name), 0o755 if name in dirs else 0o644)
     os.chmod(case, 0o755)
+    if SHIFT[0] != 0.0:
+        shift_positions(case)
     run_quietly(["blockMesh"], case, "log.blockMesh")
     set_entry(case, "controlDict", "endTime", end_time)
     if with_functions:
@@ -151,6 +174,9 @@ def prepare_demisofoam(work, end_time, suffix=""):
         os.path.join(case, "constant", "kinematicCloudPositions"), "wb"
     ) as dst:
         shutil.copyfileobj(src, dst)
+    os.remove(os.path.join(case, "constant", "kinematicCloudPositions.gz"))
+    if SHIFT[0] != 0.0:
+        shift_positions(case)
     run_quietly(["blockMesh"], case, "log.blockMesh")
     set_entry(case, "controlDict", "endTime", end_time)
     set_entry(case, "controlDict", "writeInterval", end_time)
@@ -213,7 +239,7 @@ def demisofoam_env(threads):
 
 
 def speed_and_physics(args, work):
-    interval = PHYSICS_INTERVAL if args.physics else args.interval
+    interval = args.interval if args.interval is not None else (PHYSICS_INTERVAL if args.physics else 0.01)
     print(f"interval: 0 -> {interval:g} s simulated, both from the tutorial's resting lattice")
     print(f"start: {load()}", flush=True)
     dpm = prepare_dpmfoam(work, interval, args.physics)
@@ -360,8 +386,11 @@ def long_run(args, work):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--interval", type=float, default=0.01, help="simulated seconds of the speed comparison (default 0.01)")
-    parser.add_argument("--physics", action="store_true", help="both over the first 0.05 s, with the pressure-drop comparison")
+    parser.add_argument("--interval", type=float, default=None,
+                        help="simulated seconds from t = 0 (default 0.01, with --physics 0.05)")
+    parser.add_argument("--physics", action="store_true", help="with the pressure-drop comparison (over the first 0.05 s unless --interval)")
+    parser.add_argument("--shift", type=float, default=0.0, metavar="DX",
+                        help="move every particle of both codes by DX (m) in x (DX = 1e-6 decides the ties of the particles on cell faces)")
     parser.add_argument("--long", type=float, nargs="?", const=1.0, default=None, help="demIsoFoam alone over T s (default 1)")
     parser.add_argument("--threads", default="1", help="rayon threads of demIsoFoam, or a list such as 1,2 (one run each; default 1)")
     parser.add_argument("--compare", nargs=2, metavar=("DPMFOAM_CASE", "DEMISOFOAM_CASE"),
@@ -375,6 +404,7 @@ def main():
     except ValueError:
         fail(f"--threads {args.threads}: give a thread count or a comma-separated list (e.g. 1,2)")
     SMOOTHING_OFF[0] = args.no_smoothing
+    SHIFT[0] = args.shift
     if args.compare:
         compare_pressure_drop(args.compare[0], args.compare[1], PHYSICS_INTERVAL, os.path.dirname(os.path.abspath(args.compare[1])))
         return

@@ -3,9 +3,11 @@
 # against demIsoFoam on cases/goldschmidt (the same bed, mesh, gas and inlet), in one invocation
 # (details: bench/goldschmidt.py). Needs a built solver (./Allrun --build-only) and the
 # openfoam-examples package. Options:
-#   --interval T   simulated seconds of the speed comparison (default 0.01)
-#   --physics      both over the first 0.05 s: speed and the pressure drop over the bed, RMS
-#                  difference relative to DPMFoam's mean (goal 10 %); DPMFoam takes ~12 min idle
+#   --interval T   simulated seconds from t = 0 (default 0.01; with --physics 0.05)
+#   --physics      also the pressure drop over the bed, RMS difference relative to DPMFoam's
+#                  mean (goal 10 %); over 0.05 s DPMFoam takes ~22 min here
+#   --shift DX     move every particle of both codes by DX m in x (1e-6 decides the ties of the
+#                  lattice's particles that sit exactly on the faces between the two depth cells)
 #   --long [T]     demIsoFoam alone over T s (default 1): time-averaged pressure drop after 0.3 s
 #                  against the bed weight per area (goal 10 %), and the walls' share of the weight
 #   --threads N    rayon threads of demIsoFoam (default 1, like DPMFoam's single core)

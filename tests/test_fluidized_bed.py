@@ -37,26 +37,30 @@ N m_p g (1 - rho_f/rho_p) / A (Kunii & Levenspiel, Fluidization Engineering,
 2nd ed., ch. 3), up to what the distributor and walls carry and the change
 of the bed's momentum over the averaging window.
 
-Figures (this machine, shared by four jobs; demIsoFoam CPU seconds), after
-pEqn.H's boundary gradient next to particle cells (the adjacent cell's
-n.grad(p_rgh)) and the interstitial inlet with eps zeroGradient:
-  (a) dp 164.4 Pa, Ergun 175.8 Pa: 0.935 (36 s); eps U in the first cell
+Figures (demIsoFoam CPU seconds), after pEqn.H's boundary gradient next to
+particle cells (the adjacent cell's n.grad(p_rgh)) and the interstitial
+inlet with eps zeroGradient:
+  (a) dp 164.4 Pa, Ergun 175.8 Pa: 0.935 (12 s); eps U in the first cell
       row 0.4001 m/s of 0.4 (it was 0.354 before the boundary fix);
-  (b) mean dp 314.4 Pa, buoyant weight 320.9 Pa: 0.980; rms fluctuation
-      46 Pa; the gas leaves 13.4 Pa (4.2 %), the distributor carries 12.7 Pa
-      (4.0 %), the bed's momentum change 6.9 Pa (97 s, one run for b1, b2).
-      (b2) passes on this window but stays xfail: see its reason.
+  (b) over 1 - 3 s: mean dp 315.3 Pa, buoyant weight 320.9 Pa: 0.983
+      (0.25 s blocks 0.971 - 0.996); rms fluctuation 24 Pa; the gas leaves
+      5.8 Pa (1.8 %), the walls carry 4.6 Pa (1.4 %, demStats wallForceY),
+      the bed's momentum change 0.2 Pa (193 s for the 3 s, one run for b1
+      and b2).
+What the gas does not carry is on the distributor: the random fill leaves a
+packed layer there that carries 11 % of the weight over the first 0.1 s,
+4 % over 0.3 - 0.8 s (a shorter window used before: dp 0.964 - 0.980), and
+1.3 - 1.4 % after 1 s. Then 2 to 10 of the 2,250 beads touch the distributor
+at any output (|v_y| ~ 0.01 m/s: resting, not impacts) and carry, through
+their contacts, beads above them: 1.5 % of the weight from their Hertz
+overlaps, 41 outputs over 1 - 3 s of a 3 s run written every 0.05 s.
 Before the boundary fix (inlet eps fixed at 1, no drag in the inlet face's
-gradient): (a) 0.925, (b) 0.957 with 5.1 % on the distributor.
-Variants run before the fix (same analysis, 0.3 - 0.8 s):
-  bottom rows 0.5 mm instead of 1 mm: 0.972, distributor 3.6 % (129 s);
-  column 60 mm wide, 4,500 beads: 0.960, distributor 4.0 % (194 s);
-  uniform 3 mm rows: 0.91 (the first row's missing drag, see cases/README.md).
-  Di Felice instead of Gidaspow in (a): 137.7 Pa = 0.785 of Ergun (Di Felice's
-  own model-A value for that bed, 149 Pa, is 15 % below Ergun's).
-So the weight the gas does not carry rests on the distributor: a layer of
-beads at the inlet that stays packed (fewer with finer inlet rows); after
-the fix it is 4.0 %, still there, and not understood yet.
+gradient), over 0.3 - 0.8 s: (a) 0.925, (b) 0.957 with 5.1 % on the
+distributor; bottom rows 0.5 mm instead of 1 mm: 0.972 (129 s); column 60 mm
+wide, 4,500 beads: 0.960; uniform 3 mm rows: 0.91 (the first row's missing
+drag, see cases/README.md). Di Felice instead of Gidaspow in (a): 137.7 Pa =
+0.785 of Ergun (Di Felice's own model-A value for that bed, 149 Pa, is 15 %
+below Ergun's).
 """
 
 import json
@@ -298,71 +302,80 @@ def test_fixed_bed_pressure_drop_follows_ergun(foam, tmp_path):
 
 
 # Test (b): U = 1.2 m/s, about 2 u_mf, the case as it is (2,250 beads
-# placed at random, settling while the gas flows); the average is taken
-# over 0.3 - 0.8 s, after the start-up (the first lift and collapse of the
-# bed), with the particles written every 0.01 s for the distributor load.
-FLUIDIZED_VELOCITY, FLUIDIZED_START, FLUIDIZED_END = 1.2, 0.3, 0.8
-SNAPSHOTS = np.round(np.arange(FLUIDIZED_START, FLUIDIZED_END + 1e-9, 0.01), 6)
+# placed at random, settling while the gas flows). The average is taken over
+# 1 - 3 s: the start-up (the first lift and collapse of the bed, and the
+# packed layer the random fill leaves on the distributor, which carries 11 %
+# of the weight over the first 0.1 s and 4 % over 0.3 - 0.8 s) is over by
+# 1 s, and the window holds some ten slug cycles. Measured while writing
+# this test (one 3 s run): the mean of 0.25 s blocks over 1 - 3 s is 0.987
+# of the weight with a standard error of 0.004 (block means 0.971 - 1.003);
+# over 0.3 - 0.8 s it was 0.964, over 0.3 - 3 s 0.982.
+FLUIDIZED_VELOCITY, FLUIDIZED_START, FLUIDIZED_END = 1.2, 1.0, 3.0
+BLOCK = 0.25
+
+
+def dem_stats(case):
+    """postProcessing/dem/0/demStats.dat as {column name: array}."""
+    path = os.path.join(case, "postProcessing", "dem", "0", "demStats.dat")
+    with open(path) as handle:
+        names = handle.readline().lstrip("#").split()
+    table = np.loadtxt(path, comments="#")
+    return {name: table[:, k] for k, name in enumerate(names)}
 
 
 @pytest.fixture(scope="module")
 def fluidized(foam, tmp_path_factory):
     """The fluidized run (shared by the two tests below) and its figures."""
     case = copy_case(CASE, str(tmp_path_factory.mktemp("fluidized") / "case"))
-    run_bed(foam, case, FLUIDIZED_VELOCITY, end_time=FLUIDIZED_END, write_interval=0.01)
+    run_bed(foam, case, FLUIDIZED_VELOCITY, end_time=FLUIDIZED_END, write_interval=0.5)
     time, dp_rgh, _ = pressure_drop(case)
     start, end = FLUIDIZED_START, FLUIDIZED_END
     window = (time > start) & (time <= end)
+    blocks = [time_average(time, dp_rgh, a, a + BLOCK) for a in np.arange(start, end - 1e-9, BLOCK)]
     figures = {
-        "time": time,
-        "dp": dp_rgh,
         "mean": time_average(time, dp_rgh, start, end),
         "rms": float(np.std(dp_rgh[window])),
+        "blocks": np.array(blocks) / BUOYANT_WEIGHT_PER_AREA,
     }
     # Momentum balance of particles + gas over the window:
-    #   mean(dp) A = buoyant weight - (distributor + walls) + (P(end) - P(start)) / T,
+    #   mean(dp) A + (distributor + walls) = buoyant weight + (P(end) - P(start)) / T,
     # P the particles' vertical momentum (the gas's is about 1e-3 of it).
     momentum = {t: float(np.sum(M_P * particle_frame(case, t)["velocity"][:, 1])) for t in (start, end)}
     figures["momentum_term"] = (momentum[end] - momentum[start]) / ((end - start) * AREA)
     figures["not_carried_by_gas"] = BUOYANT_WEIGHT_PER_AREA - (figures["mean"] - figures["momentum_term"])
-    # What the distributor carries, from the particles' overlaps with it in
-    # the 51 outputs of the window (elastic part; the side walls are
-    # frictionless and carry nothing)
-    figures["distributor"] = float(np.mean([distributor_load(particle_frame(case, t)) for t in SNAPSHOTS])) / AREA
+    # What the particle walls carry: the walls' force on the particles, every
+    # DEM-coupled step (demStats wallForceY, the sum of the wall contact
+    # forces); the side walls are frictionless, so it is the distributor's
+    stats = dem_stats(case)
+    figures["walls"] = time_average(stats["time"], stats["wallForceY"], start, end) / AREA
     print(
         f"fluidized bed: U = {FLUIDIZED_VELOCITY} m/s = "
         f"{FLUIDIZED_VELOCITY / wen_yu_minimum_fluidization_velocity():.2f} u_mf (Wen-Yu); "
         f"mean dp over {start}-{end} s = {figures['mean']:.2f} Pa (rms fluctuation {figures['rms']:.1f} Pa), "
         f"buoyant weight {BUOYANT_WEIGHT_PER_AREA:.2f} Pa, ratio {figures['mean'] / BUOYANT_WEIGHT_PER_AREA:.4f}; "
+        f"{BLOCK} s blocks {np.round(figures['blocks'], 4).tolist()}; "
         f"bed momentum change {figures['momentum_term']:.2f} Pa; not carried by the gas "
         f"{figures['not_carried_by_gas']:.2f} Pa ({figures['not_carried_by_gas'] / BUOYANT_WEIGHT_PER_AREA * 100:.2f} %), "
-        f"distributor (Hertz, {len(SNAPSHOTS)} outputs) {figures['distributor']:.2f} Pa"
+        f"walls (demStats) {figures['walls']:.2f} Pa ({figures['walls'] / BUOYANT_WEIGHT_PER_AREA * 100:.2f} %)"
     )
     return figures
 
 
-def test_fluidized_bed_weight_not_carried_by_the_gas_is_on_the_distributor(fluidized):
+def test_fluidized_bed_weight_not_carried_by_the_gas_is_on_the_walls(fluidized):
     """(b1) The momentum balance closes: the part of the weight the gas
-    does not carry (weight - mean dp + momentum change) is what the
-    distributor carries (from the DEM overlaps), within 2 % of the weight."""
+    does not carry (weight - mean dp + momentum change) is what the particle
+    walls carry (demStats wallForceY), within 1 % of the weight."""
     u_mf_wen_yu = wen_yu_minimum_fluidization_velocity()
     # Ergun's u_mf at a loose packing (eps 0.45; a denser one gives less)
     assert FLUIDIZED_VELOCITY >= 2 * u_mf_wen_yu
     assert FLUIDIZED_VELOCITY >= 1.6 * ergun_minimum_fluidization_velocity(0.45)
     # the bed is fluidized: the pressure drop fluctuates (bubbles, slugs)
     assert fluidized["rms"] > 0.05 * BUOYANT_WEIGHT_PER_AREA
-    assert abs(fluidized["not_carried_by_gas"] - fluidized["distributor"]) <= 0.02 * BUOYANT_WEIGHT_PER_AREA
+    assert abs(fluidized["not_carried_by_gas"] - fluidized["walls"]) <= 0.01 * BUOYANT_WEIGHT_PER_AREA
 
 
-@pytest.mark.xfail(
-    reason="not shown to hold beyond one window: 0.980 of the buoyant weight over 0.3-0.8 s (314.4 Pa "
-    "of 320.9 Pa), but 4.0 % of the weight rests on the distributor (12.7 Pa, test b1) and the window "
-    "holds two slug cycles (rms 46 Pa, bed momentum change 6.9 Pa): the long-run mean is nearer "
-    "0.96. Before pEqn.H's boundary-gradient fix it was 0.957 with 5.1 % on the distributor",
-    strict=False,
-)
 def test_fluidized_bed_pressure_drop_equals_bed_weight(fluidized):
-    """(b2) The pressure drop averaged over 0.3 - 0.8 s equals the buoyant
-    bed weight per area within 3 % (Kunii & Levenspiel)."""
+    """(b2) The pressure drop averaged over 1 - 3 s equals the buoyant bed
+    weight per area within 3 % (Kunii & Levenspiel)."""
     ratio = fluidized["mean"] / BUOYANT_WEIGHT_PER_AREA
     assert abs(ratio - 1) <= 0.03, (fluidized["mean"], BUOYANT_WEIGHT_PER_AREA)
