@@ -88,6 +88,23 @@ bool demParticles = false;
 
     demParticles = demDict.found("particles");
 
+    // The particles are not decomposed: every processor would fill, move
+    // and write every particle on its own part of the mesh, so a parallel
+    // run with particles would be wrong without any sign of it.
+    if (demParticles && Pstream::parRun())
+    {
+        FatalIOErrorInFunction(demDict)
+            << "constant/demProperties: entry 'particles' in a parallel run"
+            << nl
+            << "    demIsoFoam does not decompose particles yet (each processor"
+            << " would hold every particle)." << nl
+            << "    Run this case serially: the DEM and the coupling use"
+            << " RAYON_NUM_THREADS threads." << nl
+            << "    Parallel runs (-parallel) are supported without particles:"
+            << " no 'particles' entry in constant/demProperties." << nl
+            << exit(FatalIOError);
+    }
+
     auto choice = [&](const word& key, const wordList& valid, const word& deflt)
     {
         const word value(demDict.lookupOrDefault<word>(key, deflt));
