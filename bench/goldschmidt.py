@@ -54,6 +54,9 @@ PHYSICS_INTERVAL = 0.05         # s
 LONG_AVERAGE_FROM = 0.3         # s
 SMOOTHING_OFF = [False]         # --no-smoothing
 SHIFT = [0.0]                   # --shift DX (m)
+ALIGNED = [False]               # --aligned-mesh
+TUTORIAL_CELLS = "(2 30 90)"    # the tutorial's blockMeshDict: 7.5 x 5 x 5 mm cells
+ALIGNED_CELLS = "(5 50 150)"    # 3 mm cells: one bead of the 3 mm lattice at each cell centre
 
 FUNCTIONS = """
 functions
@@ -138,6 +141,20 @@ def shift_positions(case):
         f.write(text)
 
 
+def mesh_case(case):
+    """blockMesh, on the tutorial's cells or (--aligned-mesh) on 3 mm cells aligned with the
+    lattice, where a parcel-in-cell count and a volume mapping give the same void fraction."""
+    if ALIGNED[0]:
+        path = os.path.join(case, "system", "blockMeshDict")
+        with open(path) as f:
+            text = f.read()
+        if text.count(TUTORIAL_CELLS) != 1:
+            fail(f"{path}: expected one block of {TUTORIAL_CELLS} cells")
+        with open(path, "w") as f:
+            f.write(text.replace(TUTORIAL_CELLS, ALIGNED_CELLS))
+    run_quietly(["blockMesh"], case, "log.blockMesh")
+
+
 def prepare_dpmfoam(work, end_time, with_functions):
     case = os.path.join(work, "DPMFoam-Goldschmidt")
     shutil.copytree(TUTORIAL, case)
@@ -147,7 +164,7 @@ def prepare_dpmfoam(work, end_time, with_functions):
     os.chmod(case, 0o755)
     if SHIFT[0] != 0.0:
         shift_positions(case)
-    run_quietly(["blockMesh"], case, "log.blockMesh")
+    mesh_case(case)
     set_entry(case, "controlDict", "endTime", end_time)
     if with_functions:
         with open(os.path.join(case, "system", "controlDict"), "a") as f:
@@ -177,7 +194,7 @@ def prepare_demisofoam(work, end_time, suffix=""):
     os.remove(os.path.join(case, "constant", "kinematicCloudPositions.gz"))
     if SHIFT[0] != 0.0:
         shift_positions(case)
-    run_quietly(["blockMesh"], case, "log.blockMesh")
+    mesh_case(case)
     set_entry(case, "controlDict", "endTime", end_time)
     set_entry(case, "controlDict", "writeInterval", end_time)
     if SMOOTHING_OFF[0]:
@@ -389,6 +406,8 @@ def main():
     parser.add_argument("--interval", type=float, default=None,
                         help="simulated seconds from t = 0 (default 0.01, with --physics 0.05)")
     parser.add_argument("--physics", action="store_true", help="with the pressure-drop comparison (over the first 0.05 s unless --interval)")
+    parser.add_argument("--aligned-mesh", action="store_true",
+                        help="both on 5 x 50 x 150 cells of 3 mm (one bead of the lattice per cell) instead of the tutorial's 2 x 30 x 90")
     parser.add_argument("--shift", type=float, default=0.0, metavar="DX",
                         help="move every particle of both codes by DX (m) in x (DX = 1e-6 decides the ties of the particles on cell faces)")
     parser.add_argument("--long", type=float, nargs="?", const=1.0, default=None, help="demIsoFoam alone over T s (default 1)")
@@ -405,6 +424,7 @@ def main():
         fail(f"--threads {args.threads}: give a thread count or a comma-separated list (e.g. 1,2)")
     SMOOTHING_OFF[0] = args.no_smoothing
     SHIFT[0] = args.shift
+    ALIGNED[0] = args.aligned_mesh
     if args.compare:
         compare_pressure_drop(args.compare[0], args.compare[1], PHYSICS_INTERVAL, os.path.dirname(os.path.abspath(args.compare[1])))
         return

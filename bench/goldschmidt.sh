@@ -6,6 +6,8 @@
 #   --interval T   simulated seconds from t = 0 (default 0.01; with --physics 0.05)
 #   --physics      also the pressure drop over the bed, RMS difference relative to DPMFoam's
 #                  mean (goal 10 %); over 0.05 s DPMFoam takes ~22 min here
+#   --aligned-mesh both on 5 x 50 x 150 cells of 3 mm, one lattice bead per cell (a diagnostic:
+#                  there DPMFoam's parcel-in-cell void fraction equals the volume mapping's)
 #   --shift DX     move every particle of both codes by DX m in x (1e-6 decides the ties of the
 #                  lattice's particles that sit exactly on the faces between the two depth cells)
 #   --long [T]     demIsoFoam alone over T s (default 1): time-averaged pressure drop after 0.3 s
