@@ -34,6 +34,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -335,6 +336,19 @@ def compare_pressure_drop(dpm, dem, interval, work):
         mean_a, mean_b, rms = rms_relative(smoothed)
         print(f"1 ms running means from 1 ms on: mean {mean_a:.1f} Pa (demIsoFoam {mean_b:.1f} Pa), "
               f"RMS difference {rms:.1f} Pa = {100 * rms / mean_a:.1f} % of DPMFoam's mean (goal <= 10 %)")
+    # Medians of 1 ms blocks: robust to the single-step spikes, which on a mesh with one parcel per
+    # cell (--aligned-mesh) reach +-2e4 Pa in DPMFoam whenever a parcel changes cell
+    blocks = []
+    for k in range(1, int(pairs[-1][0] / 0.001 + 1e-9)):
+        inside = [(a, b) for t, a, b in pairs if k * 0.001 < t <= (k + 1) * 0.001 + 1e-12]
+        if inside:
+            blocks.append((statistics.median(a for a, _ in inside), statistics.median(b for _, b in inside)))
+    if blocks:
+        mean_a = sum(a for a, _ in blocks) / len(blocks)
+        rms = math.sqrt(sum((a - b) ** 2 for a, b in blocks) / len(blocks))
+        print(f"medians of 1 ms blocks from 1 ms on ({len(blocks)} blocks): mean {mean_a:.1f} Pa (demIsoFoam "
+              f"{sum(b for _, b in blocks) / len(blocks):.1f} Pa), RMS difference {rms:.1f} Pa = "
+              f"{100 * rms / mean_a:.1f} % of DPMFoam's mean (goal <= 10 %)")
     with open(os.path.join(work, "pressure_drop.dat"), "w") as f:
         f.write("# t dp_DPMFoam dp_demIsoFoam (Pa)\n")
         for t, a, b in pairs:
