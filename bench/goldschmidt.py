@@ -357,7 +357,8 @@ def compare_pressure_drop(dpm, dem, interval, work):
 
 
 def stage_seconds(path):
-    names = ["demSeconds", "mappingSeconds", "smoothingSeconds", "interfaceSeconds", "fluidSeconds"]
+    names = ["demSeconds", "mappingSeconds", "smoothingSeconds", "interfaceSeconds", "fluidSeconds",
+             "projectionSeconds", "stepSeconds"]
     header = None
     sums = {name: 0.0 for name in names}
     with open(path) as f:

@@ -40,13 +40,14 @@ of the bed's momentum over the averaging window.
 Figures (demIsoFoam CPU seconds), after pEqn.H's boundary gradient next to
 particle cells (the adjacent cell's n.grad(p_rgh)) and the interstitial
 inlet with eps zeroGradient:
-  (a) dp 164.4 Pa, Ergun 175.8 Pa: 0.935 (12 s); eps U in the first cell
+  (a) dp 164.7 Pa, Ergun 176.0 Pa: 0.936 (12 s); eps U in the first cell
       row 0.4001 m/s of 0.4 (it was 0.354 before the boundary fix);
-  (b) over 1 - 3 s: mean dp 315.3 Pa, buoyant weight 320.9 Pa: 0.983
-      (0.25 s blocks 0.971 - 0.996); rms fluctuation 24 Pa; the gas leaves
-      5.8 Pa (1.8 %), the walls carry 4.6 Pa (1.4 %, demStats wallForceY),
-      the bed's momentum change 0.2 Pa (193 s for the 3 s, one run for b1
-      and b2).
+  (b) over 1 - 3 s: mean dp 316.3 Pa, buoyant weight 320.9 Pa: 0.986
+      (0.25 s blocks 0.966 - 1.003); rms fluctuation 34 Pa; the gas leaves
+      4.8 Pa (1.5 %), the walls carry 3.7 Pa (1.1 %, demStats wallForceY),
+      the bed's momentum change 0.2 Pa (about 190 s for the 3 s, one run for
+      b1 and b2). With the projection of phi before the (absent) alpha step
+      still done in single-phase runs: 0.983, walls 1.4 %.
 What the gas does not carry is on the distributor: the random fill leaves a
 packed layer there that carries 11 % of the weight over the first 0.1 s,
 4 % over 0.3 - 0.8 s (a shorter window used before: dp 0.964 - 0.980), and

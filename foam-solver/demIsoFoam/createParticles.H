@@ -408,6 +408,7 @@ bool demParticles = false;
             << "# time particles kineticEnergy maxOverlapByD subSteps"
             << " demSeconds mappingSeconds smoothingSeconds interfaceSeconds"
             << " fluidSeconds momentumMismatch epsMin epsMax"
-            << " wallForceX wallForceY wallForceZ" << endl;
+            << " wallForceX wallForceY wallForceZ projectionSeconds"
+            << " stepSeconds" << endl;
     }
 }

@@ -166,6 +166,11 @@ int main(int argc, char *argv[])
 
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
+        // demStats: the stages below, the projection of phi onto the new eps
+        // (exchangeFields.H) and the whole step (fields written, particles not)
+        const auto stepClock = std::chrono::steady_clock::now();
+        double projectionSeconds = 0;
+
         #include "exchangeFields.H"
 
         double interfaceSeconds = 0, fluidSeconds = 0;
@@ -247,7 +252,13 @@ int main(int argc, char *argv[])
                 << ' ' << demReport.void_fraction_max
                 << ' ' << demReport.wall_force[0]
                 << ' ' << demReport.wall_force[1]
-                << ' ' << demReport.wall_force[2] << endl;
+                << ' ' << demReport.wall_force[2]
+                << ' ' << projectionSeconds
+                << ' ' << std::chrono::duration<double>
+                   (
+                       std::chrono::steady_clock::now() - stepClock
+                   ).count()
+                << endl;
 
             // The VTP series at the particle output times (particleWriteInterval,
             // default the fluid's write times); the restart state always with

@@ -3,8 +3,6 @@
 // forceDensity to the cells
 if (demParticles)
 {
-    const auto demClock = std::chrono::steady_clock::now();
-
     // The cell values the particles feel: U, grad p (the total pressure, so
     // -V_p grad p contains buoyancy), div tau, rho, mu
     const volVectorField gradP(fvc::grad(p));
@@ -53,11 +51,6 @@ if (demParticles)
     Ksl.correctBoundaryConditions();
     Us.correctBoundaryConditions();
     forceDensity.correctBoundaryConditions();
-
-    (void) std::chrono::duration<double>
-    (
-        std::chrono::steady_clock::now() - demClock
-    ).count();
 
     Info<< "DEM: particles = " << label(demReport.particles)
         << ", sub-steps = " << label(demReport.sub_steps)
@@ -118,9 +111,12 @@ if (demParticles || demSettings.coupled())
     // The alpha step below advects with phi; project it first onto this
     // step's continuity, d(eps)/dt + div(phi) = 0, so the interface sees the
     // eps the particles left (otherwise alpha leaves [0, 1] by about the
-    // change of eps in one step)
-    if (demParticles && fluidSolve)
+    // change of eps in one step). A single-phase run advects nothing with
+    // phi before its pressure equation enforces the same continuity, so it
+    // skips this solve (15 % of a Goldschmidt step, 47 % on 37,500 cells)
+    if (demParticles && fluidSolve && twoPhase)
     {
+        const auto projectionClock = std::chrono::steady_clock::now();
         const volScalarField divU("divU", -fvc::ddt(voidfraction));
         CorrectPhi
         (
@@ -131,5 +127,9 @@ if (demParticles || demSettings.coupled())
             divU,
             pimple
         );
+        projectionSeconds = std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - projectionClock
+        ).count();
     }
 }
