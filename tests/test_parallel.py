@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 from conftest import CASES
-from foam_case import copy_case, read_internal_field, set_entry
+from foam_case import copy_case, read_internal_field
+from test_openfoam_side_by_side import _prepare as prepare_side_by_side
 
 DECOMPOSITION = """FoamFile
 {
@@ -78,21 +79,8 @@ def _decompose(foam, case):
 
 
 def _prepare_dam_break(foam, source, case):
-    copy_case(source, case)
-    control = os.path.join(case, "system", "controlDict")
-    set_entry(control, "endTime", "0.025")
-    set_entry(control, "deltaT", "0.001")
-    set_entry(control, "adjustTimeStep", "no")
-    set_entry(control, "writeControl", "timeStep")
-    set_entry(control, "writeInterval", "25")
-    set_entry(control, "writeFormat", "ascii")
-    set_entry(control, "writePrecision", "16")
-    zero_orig = os.path.join(case, "0.orig")
-    if not os.path.isdir(zero_orig):
-        os.rename(os.path.join(case, "0"), zero_orig)
-    foam.restore0(case)
-    foam.run(case, "blockMesh")
-    foam.run(case, "setFields")
+    """The serial side-by-side test's 25 fixed steps of 1 ms, decomposed in two."""
+    prepare_side_by_side(foam, source, case, "fixed")
     _decompose(foam, case)
 
 
