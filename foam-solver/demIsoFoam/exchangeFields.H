@@ -111,9 +111,10 @@ if (demParticles || demSettings.coupled())
     // The alpha step below advects with phi; project it first onto this
     // step's continuity, d(eps)/dt + div(phi) = 0, so the interface sees the
     // eps the particles left (otherwise alpha leaves [0, 1] by about the
-    // change of eps in one step). A single-phase run advects nothing with
-    // phi before its pressure equation enforces the same continuity, so it
-    // skips this solve (15 % of a Goldschmidt step, 47 % on 37,500 cells)
+    // change of eps in one step). A single-phase run has no alpha step: its
+    // first use of phi is the momentum predictor, whose flux the pressure
+    // equation then brings to the same continuity, as in any PIMPLE solver;
+    // it skips this solve (15 % of a Goldschmidt step, 47 % on 37,500 cells)
     if (demParticles && fluidSolve && twoPhase)
     {
         const auto projectionClock = std::chrono::steady_clock::now();
