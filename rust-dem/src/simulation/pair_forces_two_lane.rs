@@ -224,6 +224,81 @@ impl LaneProps {
     }
 }
 
+/// The filter pass of [`PairPass::two_lane_with`]: writes the pairs of the rows `offsets`
+/// (the owners `owners`, whose pairs are `partner`, with history `tangential`) whose centre
+/// distance is below the contact reach to the front of `queue` (in list order) and returns how
+/// many there are; the others lose their history. A function of its own so that its loop has
+/// the registers to itself.
+///
+/// # Panics
+/// If a partner or owner does not index `position` (from `base`) and `radius`, or `queue` is
+/// shorter than the number of pairs.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn queue_within_reach(
+    offsets: &[u32],
+    partner: &[u32],
+    radius: &[f64],
+    owners: std::ops::Range<usize>,
+    base: usize,
+    position: &[Vector3<f64>],
+    tangential: &mut [Vector3<f64>],
+    queue: &mut [Queued],
+) -> usize {
+    // What makes the unchecked reads below sound: every owner and partner indexes `position`
+    // from `base` and `radius` (one vectorised pass over the partners).
+    let span = position.len();
+    let (lowest, highest) = partner.iter().fold((u32::MAX, 0u32), |(lo, hi), &j| (lo.min(j), hi.max(j)));
+    assert!(
+        offsets.len() == owners.len() + 1
+            && owners.start >= base
+            && owners.end <= base + span
+            && radius.len() >= base + span
+            && tangential.len() == partner.len()
+            && queue.len() >= partner.len()
+            && (partner.is_empty() || (lowest as usize >= base && (highest as usize) < base + span)),
+        "pair pass: inconsistent neighbour list"
+    );
+    let first_pair = offsets[0] as usize;
+    let mut queued = 0usize;
+    for (row, i) in owners.enumerate() {
+        // SAFETY: see the assertion above.
+        let (xi, ri) = unsafe { (*position.get_unchecked(i - base), *radius.get_unchecked(i)) };
+        let row = offsets[row] as usize - first_pair..offsets[row + 1] as usize - first_pair;
+        let history_start = row.start;
+        for (k, (&j, history)) in partner[row.clone()].iter().zip(tangential[row].iter_mut()).enumerate() {
+            let j = j as usize;
+            // SAFETY: see the assertion above.
+            let (xj, rj) = unsafe { (position.get_unchecked(j - base), *radius.get_unchecked(j)) };
+            let d = xi - xj;
+            let reach = ri + rj;
+            // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
+            let within = opaque((d.norm_squared() < reach * reach) as u64);
+            queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 };
+            queued += within as usize;
+            // Not within reach: the contact (if any) has ended, its history is forgotten.
+            // `within` itself is unpredictable (in a bed at rest most pairs touch only within
+            // rounding), so it must not steer a branch; the one branch left is taken only by a
+            // pair with history that has just left reach, which is rare. The bits (not
+            // `!= 0.0`), so that a -0 component is cleared too.
+            let set_bits = history.x.to_bits() | history.y.to_bits() | history.z.to_bits();
+            if set_bits & within.wrapping_sub(1) != 0 {
+                *history = Vector3::zeros();
+            }
+        }
+    }
+    queued
+}
+
+/// `x`, through an empty `asm` block, so that the optimiser cannot turn arithmetic on a 0/1
+/// comparison result back into a branch on the comparison.
+#[inline(always)]
+fn opaque(mut x: u64) -> u64 {
+    // SAFETY: the block is empty; it only claims to have changed the register holding `x`.
+    unsafe { std::arch::asm!("/* {0} */", inout(reg) x, options(pure, nomem, nostack, preserves_flags)) };
+    x
+}
+
 /// A pair whose centre distance is below the contact reach: owner, partner, and the index of its
 /// history in the task's history slice.
 #[derive(Clone, Copy, Default)]
@@ -349,29 +424,16 @@ impl PairPass<'_> {
         if queue.len() < pairs + 2 {
             queue.resize(pairs + 2, Queued::default());
         }
-        let mut queued = 0usize;
-        let partner = &self.partner[first_pair..last_pair];
-        let tangential = &mut tangential[..pairs];
-        for i in owners.clone() {
-            let xi = position[i - base];
-            let ri = s.radius[i];
-            let row = self.offsets[i] as usize - first_pair..self.offsets[i + 1] as usize - first_pair;
-            for k in row {
-                let j = partner[k] as usize;
-                let d = xi - position[j - base];
-                let reach = ri + s.radius[j];
-                let within = d.norm_squared() < reach * reach;
-                queue[queued] = Queued { owner: i as u32, partner: j as u32, history: k as u32 };
-                queued += within as usize;
-                // Not within reach: the contact (if any) has ended, its history is forgotten
-                // (+0 by a bit mask: a select here would go through memory).
-                let keep = (within as u64).wrapping_neg();
-                let history = &mut tangential[k];
-                for c in history.iter_mut() {
-                    *c = f64::from_bits(c.to_bits() & keep);
-                }
-            }
-        }
+        let mut queued = queue_within_reach(
+            &self.offsets[owners.start..owners.end + 1],
+            &self.partner[first_pair..last_pair],
+            s.radius,
+            owners.clone(),
+            base,
+            position,
+            &mut tangential[..pairs],
+            queue,
+        );
         if queued % 2 == 1 {
             // An odd last pair: lane 1 repeats it and is discarded.
             queue[queued] = queue[queued - 1];
