@@ -108,6 +108,19 @@ pub struct DriftInputs<'a> {
     pub reference: &'a [[f32; 3]],
 }
 
+impl<'a> DriftInputs<'a> {
+    /// The inputs of the particles from `start` on.
+    pub(super) fn after(&self, start: usize) -> DriftInputs<'a> {
+        DriftInputs {
+            force: &self.force[start..],
+            torque: &self.torque[start..],
+            mass: &self.mass[start..],
+            inertia: &self.inertia[start..],
+            reference: &self.reference[start..],
+        }
+    }
+}
+
 /// Half kick and drift of one range of particles (`x`, `v`, `w` and the inputs are the same
 /// range): v += half_dt (F/m + g), w += half_dt T/I, x += dt v. The one implementation of the
 /// first half of a step, used by [`kick_drift`] and by the force pass that fuses it in.
@@ -134,7 +147,10 @@ pub fn kick_drift_range(
             dt: f64,
             gravity: Vector3<f64>,
         ) -> DriftReport {
-            kick_drift_body(x, v, w, inputs, half_dt, dt, gravity)
+            // Four particles at a time, the last few one at a time (same bits either way).
+            let (four, done) = super::verlet_four_lane::kick_drift_four(x, v, w, inputs, half_dt, dt, gravity);
+            let rest = kick_drift_body(&mut x[done..], &mut v[done..], &mut w[done..], &inputs.after(done), half_dt, dt, gravity);
+            DriftReport::combine(four, rest)
         }
         // SAFETY: the processor supports AVX2 (checked just above).
         return unsafe { avx2(x, v, w, inputs, half_dt, dt, gravity) };
@@ -143,7 +159,7 @@ pub fn kick_drift_range(
 }
 
 #[inline(always)]
-fn kick_drift_body(
+pub(super) fn kick_drift_body(
     x: &mut [Vector3<f64>],
     v: &mut [Vector3<f64>],
     w: &mut [Vector3<f64>],
@@ -168,7 +184,7 @@ fn kick_drift_body(
         let xi = x[k] + vi * dt;
         x[k] = xi;
         let d2 = displacement_squared(&xi, &reference[k]);
-        finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
+        finite &= all_finite(&[d2, wi.x, wi.y, wi.z]);
         max_d2 = max_d2.max(d2);
     }
     DriftReport { max_displacement_squared: max_d2, all_finite: finite }
@@ -192,6 +208,14 @@ fn two_quotients(a: f64, b: f64, c: f64) -> (f64, f64) {
     {
         (a / b, a / c)
     }
+}
+
+/// True if no value is infinite or NaN, tested as the four-lane loops test it (each value times
+/// zero is zero only if the value is finite; a sum of zeros is zero, any NaN makes it NaN), so
+/// that both loops agree on every input.
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |sum, v| sum + v * 0.0) == 0.0
 }
 
 /// Squared distance of a position from its neighbour-build reference, m^2.
@@ -230,7 +254,11 @@ pub fn kick_and_predict_range(
             dt: f64,
             gravity: Vector3<f64>,
         ) -> (bool, DriftReport) {
-            kick_and_predict_body(x, v, w, inputs, half_dt, dt, gravity)
+            // Four particles at a time, the last few one at a time (same bits either way).
+            let (finite, four, done) = super::verlet_four_lane::kick_and_predict_four(x, v, w, inputs, half_dt, dt, gravity);
+            let (rest_finite, rest) =
+                kick_and_predict_body(&x[done..], &mut v[done..], &mut w[done..], &inputs.after(done), half_dt, dt, gravity);
+            (finite && rest_finite, DriftReport::combine(four, rest))
         }
         // SAFETY: the processor supports AVX2 (checked just above).
         return unsafe { avx2(x, v, w, inputs, half_dt, dt, gravity) };
@@ -239,7 +267,7 @@ pub fn kick_and_predict_range(
 }
 
 #[inline(always)]
-fn kick_and_predict_body(
+pub(super) fn kick_and_predict_body(
     x: &[Vector3<f64>],
     v: &mut [Vector3<f64>],
     w: &mut [Vector3<f64>],
@@ -264,14 +292,12 @@ fn kick_and_predict_body(
         let wk = w[k] + kick_w;
         v[k] = vk;
         w[k] = wk;
-        // A sum is finite only if every term is; a tree of sums keeps the loop free of a
-        // floating-point dependency chain.
-        finite &= ((vk.x + vk.y) + (vk.z + wk.x) + (wk.y + wk.z)).is_finite();
+        finite &= all_finite(&[vk.x, vk.y, vk.z, wk.x, wk.y, wk.z]);
         let vi = vk + kick_v + dv;
         let wi = wk + kick_w;
         let xi = x[k] + vi * dt;
         let d2 = displacement_squared(&xi, &reference[k]);
-        next_finite &= ((d2 + wi.x) + (wi.y + wi.z)).is_finite();
+        next_finite &= all_finite(&[d2, wi.x, wi.y, wi.z]);
         max_d2 = max_d2.max(d2);
     }
     (finite, DriftReport { max_displacement_squared: max_d2, all_finite: next_finite })

@@ -5,7 +5,8 @@
 //! distance at the last build was below `r_i + r_j + skin`; `tangential[k]` (and `rolling[k]` when
 //! the rolling model keeps history) is the contact history of pair `k`, always expressed from
 //! the side of the pair's particle with the lower stable id, so it does not depend on the storage
-//! order. Memory per pair: 4 bytes (partner) + 24 bytes (tangential spring) [+ 24 rolling].
+//! order. Memory per pair: 4 bytes (partner) + 24 bytes (tangential spring) + 1 byte (reach
+//! flag) [+ 24 rolling].
 //!
 //! At a rebuild the particles are first reordered into cell order (slab axis slowest) and the
 //! history of every pair in contact follows its two particles through the permutation (so it is
@@ -55,6 +56,12 @@ pub struct NeighbourList {
     pub trigger_distance: f64,
     /// Number of builds so far.
     pub builds: u64,
+    /// One byte per pair: 1 when the pair's history may be non-zero (it was within contact
+    /// reach when last evaluated, or got history at the last build), else 0. The two-lane pair
+    /// pass reads these instead of the history of the many pairs out of reach. Not stored in
+    /// restart files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history.
+    #[serde(skip)]
+    pub reach_flags: Vec<u8>,
     #[serde(skip)]
     scratch: Scratch,
 }
@@ -66,6 +73,13 @@ struct Scratch {
     new_to_old: Vec<u32>,
     old_to_new: Vec<u32>,
     visited: Vec<u64>,
+}
+
+/// Sets `flags` to 1 for every pair with a non-zero bit in its history, else 0.
+fn reach_flags_from_history(tangential: &[Vector3<f64>], rolling: &[Vector3<f64>], flags: &mut Vec<u8>) {
+    let bits = |v: &Vector3<f64>| v.x.to_bits() | v.y.to_bits() | v.z.to_bits();
+    flags.clear();
+    flags.extend(tangential.iter().enumerate().map(|(k, t)| ((bits(t) | rolling.get(k).map_or(0, bits)) != 0) as u8));
 }
 
 /// History of one pair in contact, saved across a rebuild.
@@ -109,6 +123,18 @@ impl NeighbourList {
                 d.norm_squared()
             })
             .fold(0.0, f64::max)
+    }
+
+    /// Rebuilds `reach_flags` from the history (after a restart load) unless it already has
+    /// one entry per pair.
+    pub fn refresh_reach_flags(&mut self) {
+        if self.reach_flags.len() != self.partner.len() {
+            self.set_reach_flags_from_history();
+        }
+    }
+
+    fn set_reach_flags_from_history(&mut self) {
+        reach_flags_from_history(&self.tangential, &self.rolling, &mut self.reach_flags);
     }
 
     /// Reorders the particles into cell order and rebuilds the pair list, carrying the contact
@@ -255,6 +281,10 @@ impl NeighbourList {
         if self.rolling.capacity() > slack(self.rolling.len()) {
             self.rolling.shrink_to_fit();
         }
+        reach_flags_from_history(&self.tangential, &self.rolling, &mut self.reach_flags);
+        if self.reach_flags.capacity() > slack(self.reach_flags.len()) {
+            self.reach_flags.shrink_to_fit();
+        }
 
         // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
         self.chunk_start.clear();
@@ -293,6 +323,7 @@ impl NeighbourList {
             + bytes(&self.partner)
             + bytes(&self.tangential)
             + bytes(&self.rolling)
+            + bytes(&self.reach_flags)
             + bytes(&self.chunk_start)
             + bytes(&self.reference)
             + bytes(&self.scratch.cell_start)

@@ -21,6 +21,8 @@ impl Simulation {
     pub fn particles_mut(&mut self) -> &mut ParticleStore {
         // The prediction of the next drift assumed the state stays as the step left it.
         self.next_drift = None;
+        // Radii or masses may change.
+        self.uniform_spheres = None;
         &mut self.store
     }
 

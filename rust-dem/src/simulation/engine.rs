@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
-use super::pair_forces::{OverlapRecord, PairPass, ParticleView};
+use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
 use super::wall_forces::{describe_wall, for_each_wall_contact, wall_speed, WallHistoryEntry, WallPass};
@@ -72,6 +72,10 @@ pub struct Simulation {
     pub(crate) next_drift: Option<DriftReport>,
     #[serde(skip)]
     pub(crate) stage_times: StageTimes,
+    /// [`UniformSpheres::of`] the particles; outer `None` when not yet computed (cleared by
+    /// every mutable access to the particles).
+    #[serde(skip)]
+    pub(crate) uniform_spheres: Option<Option<UniformSpheres>>,
 }
 
 /// Wall-clock time spent in each stage of the step loop since the simulation was built, s.
@@ -106,6 +110,7 @@ struct ChunkTask<'a> {
     torque: &'a mut [Vector3<f64>],
     tangential: &'a mut [Vector3<f64>],
     rolling: &'a mut [Vector3<f64>],
+    reach_flags: &'a mut [u8],
     wall_old: &'a [WallHistoryEntry],
     wall_new: &'a mut Vec<WallHistoryEntry>,
     external_force: &'a [Vector3<f64>],
@@ -192,6 +197,7 @@ impl TaskContext<'_> {
                 task.torque,
                 task.tangential,
                 task.rolling,
+                task.reach_flags,
             );
             let walls = self.wall_pass.run(
                 owners,
@@ -255,6 +261,7 @@ fn split_tasks<'a>(
     torque: &'a mut [Vector3<f64>],
     tangential: &'a mut [Vector3<f64>],
     rolling: &'a mut [Vector3<f64>],
+    reach_flags: &'a mut [u8],
     wall_history: &'a [Vec<WallHistoryEntry>],
     wall_history_next: &'a mut [Vec<WallHistoryEntry>],
     unused_wall_history: &'a mut Vec<WallHistoryEntry>,
@@ -297,6 +304,7 @@ fn split_tasks<'a>(
             torque: t,
             tangential: &mut [],
             rolling: &mut [],
+            reach_flags: &mut [],
             wall_old: &[],
             wall_new: unused_wall_history,
             external_force: &[],
@@ -306,6 +314,7 @@ fn split_tasks<'a>(
     let keep_rolling = !rolling.is_empty();
     let mut tangential_rest = tangential;
     let mut rolling_rest = rolling;
+    let mut flags_rest = reach_flags;
     let mut consumed_pairs = 0usize;
     let mut wall_new_iter = wall_history_next.iter_mut().enumerate().skip(phase);
     for chunk in (phase..chunks).step_by(2) {
@@ -328,6 +337,9 @@ fn split_tasks<'a>(
         let (_, rest) = std::mem::take(&mut tangential_rest).split_at_mut(pair_start - consumed_pairs);
         let (tg, rest) = rest.split_at_mut(pair_end - pair_start);
         tangential_rest = rest;
+        let (_, rest) = std::mem::take(&mut flags_rest).split_at_mut(pair_start - consumed_pairs);
+        let (fl, rest) = rest.split_at_mut(pair_end - pair_start);
+        flags_rest = rest;
         let rl = if keep_rolling {
             let (_, rest) = std::mem::take(&mut rolling_rest).split_at_mut(pair_start - consumed_pairs);
             let (rl, rest) = rest.split_at_mut(pair_end - pair_start);
@@ -359,6 +371,7 @@ fn split_tasks<'a>(
             torque: t,
             tangential: tg,
             rolling: rl,
+            reach_flags: fl,
             wall_old: &wall_history[chunk],
             wall_new,
             external_force: external_range(external_force, even, start..end),
@@ -446,6 +459,7 @@ impl Simulation {
             brute_force_walls: false,
             next_drift: None,
             stage_times: StageTimes::default(),
+            uniform_spheres: None,
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
@@ -567,6 +581,7 @@ impl Simulation {
         self.wall_history_next = vec![Vec::new(); chunks];
         self.stage_times = StageTimes::default();
         self.next_drift = None;
+        self.uniform_spheres = None;
     }
 
     pub(crate) fn rebuild_neighbours_public(&mut self) {
@@ -657,6 +672,8 @@ impl Simulation {
             self.wall_candidates.refresh(&self.walls, &s.position, &s.radius, self.neighbours.skin, &self.near_wall);
         }
         let use_candidates = !self.brute_force_walls && self.wall_candidates.matches(&self.walls, self.store.len());
+        self.neighbours.refresh_reach_flags();
+        let uniform = *self.uniform_spheres.get_or_insert_with(|| UniformSpheres::of(&self.store.radius, &self.store.mass));
         let gravity = kick.map_or(self.settings.gravity, |k| k.1);
         let ParticleStore {
             position,
@@ -683,6 +700,7 @@ impl Simulation {
             model: &self.model,
             table: &self.table,
             dt: self.dt,
+            uniform,
         };
         let wall_pass = WallPass {
             particles,
@@ -746,7 +764,8 @@ impl Simulation {
                     force: &mut force[range.clone()],
                     torque: &mut torque[range.clone()],
                     tangential: &mut neighbours.tangential[pairs.clone()],
-                    rolling: if keep_rolling { &mut neighbours.rolling[pairs] } else { &mut [] },
+                    rolling: if keep_rolling { &mut neighbours.rolling[pairs.clone()] } else { &mut [] },
+                    reach_flags: &mut neighbours.reach_flags[pairs],
                     wall_old,
                     wall_new,
                     external_force: external_range(external_force, even, range.clone()),
@@ -768,6 +787,7 @@ impl Simulation {
                     torque,
                     &mut neighbours.tangential,
                     &mut neighbours.rolling,
+                    &mut neighbours.reach_flags,
                     &self.wall_history,
                     &mut self.wall_history_next,
                     &mut unused_wall_history,

@@ -61,6 +61,24 @@ impl OverlapRecord {
     }
 }
 
+/// The radius and mass shared by every particle of a monodisperse simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformSpheres {
+    /// Radius, m.
+    pub radius: f64,
+    /// Mass, kg.
+    pub mass: f64,
+}
+
+impl UniformSpheres {
+    /// The common radius and mass when every particle has the same (bit for bit), else `None`.
+    pub fn of(radius: &[f64], mass: &[f64]) -> Option<Self> {
+        let (&r, &m) = (radius.first()?, mass.first()?);
+        let same = |values: &[f64], first: f64| values.iter().all(|v| v.to_bits() == first.to_bits());
+        (same(radius, r) && same(mass, m)).then_some(Self { radius: r, mass: m })
+    }
+}
+
 /// Read-only inputs of the pair pass.
 pub struct PairPass<'a> {
     /// Particle state (read only).
@@ -75,13 +93,19 @@ pub struct PairPass<'a> {
     pub table: &'a PairTable,
     /// Time step, s.
     pub dt: f64,
+    /// `Some` when every particle has this radius and mass: the two-lane path then uses the
+    /// pair quantities that follow from them as constants (computed the same way, so the same
+    /// bits) instead of loading and combining them per pair.
+    pub uniform: Option<UniformSpheres>,
 }
 
 impl PairPass<'_> {
     /// Accumulates the contact forces of the pairs owned by `owners` into `force` / `torque`,
     /// whose entry 0 is particle `base` (as for `position` / `velocity` / `angular_velocity`,
     /// which must cover every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
-    /// may be empty when no rolling history is kept). Returns the largest overlap.
+    /// may be empty when no rolling history is kept); `reach_flags` are these pairs' entries of
+    /// [`crate::neighbour::NeighbourList::reach_flags`] (kept up to date by the two-lane path,
+    /// the only one that reads them). Returns the largest overlap.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
@@ -94,6 +118,7 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         rolling: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
     ) -> OverlapRecord {
         let plain = self.model.normal == NormalModel::Hertz
             && self.model.tangential == TangentialModel::Mindlin
@@ -102,8 +127,20 @@ impl PairPass<'_> {
         if plain {
             #[cfg(target_arch = "x86_64")]
             {
-                return self.run_hertz_mindlin_two_lane(owners, base, position, velocity, angular_velocity, force, torque, tangential);
+                return self.run_hertz_mindlin_two_lane(
+                    owners,
+                    base,
+                    position,
+                    velocity,
+                    angular_velocity,
+                    force,
+                    torque,
+                    tangential,
+                    reach_flags,
+                );
             }
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = reach_flags;
             #[cfg(not(target_arch = "x86_64"))]
             return self.run_hertz_mindlin(owners, base, position, velocity, angular_velocity, force, torque, tangential);
         }

@@ -243,6 +243,7 @@ fn queue_within_reach(
     base: usize,
     position: &[Vector3<f64>],
     tangential: &mut [Vector3<f64>],
+    reach_flags: &mut [u8],
     queue: &mut [Queued],
 ) -> usize {
     // What makes the unchecked reads below sound: every owner and partner indexes `position`
@@ -255,6 +256,7 @@ fn queue_within_reach(
             && owners.end <= base + span
             && radius.len() >= base + span
             && tangential.len() == partner.len()
+            && reach_flags.len() == partner.len()
             && queue.len() >= partner.len()
             && (partner.is_empty() || (lowest as usize >= base && (highest as usize) < base + span)),
         "pair pass: inconsistent neighbour list"
@@ -266,7 +268,8 @@ fn queue_within_reach(
         let (xi, ri) = unsafe { (*position.get_unchecked(i - base), *radius.get_unchecked(i)) };
         let row = offsets[row] as usize - first_pair..offsets[row + 1] as usize - first_pair;
         let history_start = row.start;
-        for (k, (&j, history)) in partner[row.clone()].iter().zip(tangential[row].iter_mut()).enumerate() {
+        let history_row = &mut tangential[row.clone()];
+        for (k, (&j, flag)) in partner[row.clone()].iter().zip(reach_flags[row].iter_mut()).enumerate() {
             let j = j as usize;
             // SAFETY: see the assertion above.
             let (xj, rj) = unsafe { (position.get_unchecked(j - base), *radius.get_unchecked(j)) };
@@ -279,12 +282,13 @@ fn queue_within_reach(
             // Not within reach: the contact (if any) has ended, its history is forgotten.
             // `within` itself is unpredictable (in a bed at rest most pairs touch only within
             // rounding), so it must not steer a branch; the one branch left is taken only by a
-            // pair with history that has just left reach, which is rare. The bits (not
-            // `!= 0.0`), so that a -0 component is cleared too.
-            let set_bits = history.x.to_bits() | history.y.to_bits() | history.z.to_bits();
-            if set_bits & within.wrapping_sub(1) != 0 {
-                *history = Vector3::zeros();
+            // pair that has just left reach, which is rare. The history of a pair is read only
+            // here and in the kernel (for pairs within reach), so a pair out of reach costs a
+            // byte of traffic, not 24.
+            if u64::from(*flag) > within {
+                history_row[k] = Vector3::zeros();
             }
+            *flag = within as u8;
         }
     }
     queued
@@ -297,6 +301,41 @@ fn opaque(mut x: u64) -> u64 {
     // SAFETY: the block is empty; it only claims to have changed the register holding `x`.
     unsafe { std::arch::asm!("/* {0} */", inout(reg) x, options(pure, nomem, nostack, preserves_flags)) };
     x
+}
+
+/// The radii, contact reach and effective radius and mass of the two lanes' pairs.
+#[derive(Clone, Copy)]
+struct LaneSpheres {
+    ri: F2,
+    rj: F2,
+    reach: F2,
+    effective_radius: F2,
+    effective_mass: F2,
+}
+
+impl LaneSpheres {
+    /// From the radii and masses of the owners (`i`) and partners (`j`): one division for both
+    /// effective quantities, as in the one-pair loop.
+    #[inline(always)]
+    fn pair(ri: F2, rj: F2, mi: F2, mj: F2) -> Self {
+        let reach = ri + rj;
+        let mass_sum = mi + mj;
+        let inverse = F2::splat(1.0) / (reach * mass_sum);
+        LaneSpheres {
+            ri,
+            rj,
+            reach,
+            effective_radius: ri * rj * mass_sum * inverse,
+            effective_mass: mi * mj * reach * inverse,
+        }
+    }
+
+    /// The same for pairs of equal spheres (the same operations, so the same bits).
+    #[inline(always)]
+    fn uniform(u: &super::pair_forces::UniformSpheres) -> Self {
+        let (r, m) = (F2::splat(u.radius), F2::splat(u.mass));
+        Self::pair(r, r, m, m)
+    }
 }
 
 /// A pair whose centre distance is below the contact reach: owner, partner, and the index of its
@@ -342,6 +381,7 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
     ) -> OverlapRecord {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
@@ -349,10 +389,36 @@ impl PairPass<'_> {
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: the processor supports AVX2 (checked just above).
                 unsafe {
-                    self.two_lane_avx2(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+                    self.two_lane_avx2(
+                        owners,
+                        base,
+                        position,
+                        velocity,
+                        angular_velocity,
+                        force,
+                        torque,
+                        tangential,
+                        reach_flags,
+                        queue,
+                        row_force,
+                        row_torque,
+                    )
                 }
             } else {
-                self.two_lane_with(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+                self.two_lane_with(
+            owners,
+            base,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential,
+            reach_flags,
+            queue,
+            row_force,
+            row_torque,
+        )
             }
         })
     }
@@ -375,11 +441,25 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
         queue: &mut Vec<Queued>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
     ) -> OverlapRecord {
-        self.two_lane_with(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+        self.two_lane_with(
+            owners,
+            base,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential,
+            reach_flags,
+            queue,
+            row_force,
+            row_torque,
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -394,6 +474,7 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
         queue: &mut Vec<Queued>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
@@ -418,6 +499,7 @@ impl PairPass<'_> {
             "pair pass: inconsistent slices"
         );
         let uniform = (self.table.material_count() == 1).then(|| LaneProps::splat(self.table.pair(0, 0)));
+        let spheres = self.uniform.map(|u| LaneSpheres::uniform(&u));
         // Room for every pair plus the duplicate of an odd last pair; written by index so the
         // append has no branch. Entries are written before they are read, so stale entries of
         // an earlier call need no clearing.
@@ -432,6 +514,7 @@ impl PairPass<'_> {
             base,
             position,
             &mut tangential[..pairs],
+            &mut reach_flags[..pairs],
             queue,
         );
         if queued % 2 == 1 {
@@ -454,6 +537,7 @@ impl PairPass<'_> {
                 [q[0], q[1]],
                 used,
                 uniform.as_ref(),
+                spheres.as_ref(),
                 base,
                 owner_base,
                 position,
@@ -489,6 +573,7 @@ impl PairPass<'_> {
         queue: [Queued; 2],
         used: usize,
         uniform: Option<&LaneProps>,
+        spheres: Option<&LaneSpheres>,
         base: usize,
         owner_base: usize,
         position: &[Vector3<f64>],
@@ -522,17 +607,21 @@ impl PairPass<'_> {
             }
         };
         let LaneProps { youngs, shear, beta, friction, damping_scale } = props;
-        let ri = F2::new(radius(ia), radius(ib));
-        let rj = F2::new(radius(ja), radius(jb));
-        let mi = F2::new(mass(ia), mass(ib));
-        let mj = F2::new(mass(ja), mass(jb));
+        let LaneSpheres { ri, rj, reach, effective_radius, effective_mass } = match spheres {
+            Some(s) => *s,
+            None => LaneSpheres::pair(
+                F2::new(radius(ia), radius(ib)),
+                F2::new(radius(ja), radius(jb)),
+                F2::new(mass(ia), mass(ib)),
+                F2::new(mass(ja), mass(jb)),
+            ),
+        };
         let sign_of = |i: usize, j: usize| if id(i) < id(j) { 1.0 } else { -1.0 };
         let sign = F2::new(sign_of(ia, ja), sign_of(ib, jb));
         let dt = F2::splat(self.dt);
         let zero = F2::splat(0.0);
 
         let d = V2::load(&at(position, ia), &at(position, ib)).sub(V2::load(&at(position, ja), &at(position, jb)));
-        let reach = ri + rj;
         let distance = d.norm_squared().sqrt();
         let overlap = reach - distance;
         // `!(overlap > 0)`: touching only within rounding, no force and no history.
@@ -544,10 +633,6 @@ impl PairPass<'_> {
         let relative_velocity = V2::load(&at(velocity, ia), &at(velocity, ib))
             .sub(V2::load(&at(velocity, ja), &at(velocity, jb)))
             .sub(w_sum.cross(n));
-        let mass_sum = mi + mj;
-        let inverse = F2::splat(1.0) / (reach * mass_sum);
-        let effective_radius = ri * rj * mass_sum * inverse;
-        let effective_mass = mi * mj * reach * inverse;
 
         // Normal law (normal_hertz.rs, same operation order).
         let normal_speed = relative_velocity.dot(n);
@@ -625,7 +710,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use super::super::pair_forces::{OverlapRecord, PairPass, ParticleView};
+    use super::super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
     use crate::contact::{ContactModel, Material, PairTable, RestitutionDamping};
 
     // Reference: the one-pair loop `run_hertz_mindlin` (itself checked against
@@ -639,13 +724,14 @@ mod tests {
             Material { density: 2500.0, youngs_modulus: 1e7, poisson_ratio: 0.3, restitution: 0.9, friction: 0.3, rolling_friction: 0.0 },
             Material { density: 7800.0, youngs_modulus: 5e7, poisson_ratio: 0.25, restitution: 0.5, friction: 0.6, rolling_friction: 0.0 },
         ];
-        // Two materials, and one (the path that loads the properties once).
-        for count in [2usize, 1] {
-            check_bits(&mut rng, &materials[..count]);
+        // Two materials, and one (the path that loads the properties once); unequal spheres, and
+        // equal ones (the path that uses the pair quantities of equal spheres as constants).
+        for (count, equal) in [(2usize, false), (1, false), (1, true)] {
+            check_bits(&mut rng, &materials[..count], equal);
         }
     }
 
-    fn check_bits(rng: &mut ChaCha8Rng, materials: &[Material]) {
+    fn check_bits(rng: &mut ChaCha8Rng, materials: &[Material], equal: bool) {
         let table = PairTable::with_damping(materials, RestitutionDamping::Tsuji).unwrap();
         let model = ContactModel::from_names("hertz", "mindlin", "none").unwrap();
         let n = 400;
@@ -655,7 +741,7 @@ mod tests {
         let mut id = Vec::new();
         for k in 0..n {
             position.push(Vector3::new(rng.gen_range(0.0..0.02), rng.gen_range(0.0..0.02), rng.gen_range(0.0..0.02)));
-            radius.push(rng.gen_range(0.8e-3..1.2e-3));
+            radius.push(if equal { 1.05e-3 } else { rng.gen_range(0.8e-3..1.2e-3) });
             material.push(rng.gen_range(0..materials.len() as u16));
             id.push(((k * 7919) % 1009) as u64);
         }
@@ -683,17 +769,28 @@ mod tests {
             .map(|k| if k % 3 == 0 { Vector3::zeros() } else { Vector3::new(rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5)) })
             .collect();
         let particles = ParticleView { radius: &radius, mass: &mass, inertia: &inertia, id: &id, material: &material };
-        let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6 };
+        let uniform = UniformSpheres::of(&radius, &mass);
+        assert_eq!(uniform.is_some(), equal);
+        let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6, uniform };
+        let moved: Vec<Vector3<f64>> =
+            position.iter().enumerate().map(|(k, p)| if k % 3 == 0 { p + Vector3::new(2e-4, -1e-4, 0.0) } else { *p }).collect();
         let run = |two_lane: bool, owners: std::ops::Range<usize>| {
             let mut force = vec![Vector3::new(1e-3, 0.0, -2e-3); n];
             let mut torque = vec![Vector3::zeros(); n];
             let pairs = offsets[owners.start] as usize..offsets[owners.end] as usize;
             let mut tangential = history[pairs].to_vec();
-            let record: OverlapRecord = if two_lane {
-                pass.run_hertz_mindlin_two_lane(owners, 0, &position, &velocity, &angular, &mut force, &mut torque, &mut tangential)
-            } else {
-                pass.run_hertz_mindlin(owners, 0, &position, &velocity, &angular, &mut force, &mut torque, &mut tangential)
-            };
+            // The flags as a neighbour build sets them: 1 where the history is non-zero.
+            let mut flags: Vec<u8> = tangential.iter().map(|h| (*h != Vector3::zeros()) as u8).collect();
+            let mut record = OverlapRecord::default();
+            // Two passes, the second with some particles moved, so that pairs leave and enter
+            // reach with the history (and the two-lane path's reach flags) of the first.
+            for x in [&position, &moved] {
+                record = if two_lane {
+                    pass.run_hertz_mindlin_two_lane(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential, &mut flags)
+                } else {
+                    pass.run_hertz_mindlin(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential)
+                };
+            }
             (force, torque, tangential, record)
         };
         let bits = |v: &[Vector3<f64>]| v.iter().flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
