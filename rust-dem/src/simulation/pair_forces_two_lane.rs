@@ -228,7 +228,8 @@ impl LaneProps {
 /// (the owners `owners`, whose pairs are `partner`, with history `tangential`) whose centre
 /// distance is below the contact reach to the front of `queue` (in list order) and returns how
 /// many there are; the others lose their history. A function of its own so that its loop has
-/// the registers to itself.
+/// the registers to itself. `uniform_reach`: the contact reach of every pair (m) when all
+/// particles are equal (the same value `ri + rj` gives, so the same test).
 ///
 /// # Panics
 /// If a partner or owner does not index `position` (from `base`) and `radius`, or `queue` is
@@ -245,7 +246,62 @@ fn queue_within_reach(
     tangential: &mut [Vector3<f64>],
     reach_flags: &mut [u8],
     queue: &mut [Queued],
+    uniform_reach: Option<f64>,
 ) -> usize {
+    /// The same loop compiled for AVX2 (three-operand forms save register copies).
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn avx2<const UNIFORM: bool>(
+        offsets: &[u32],
+        partner: &[u32],
+        radius: &[f64],
+        owners: std::ops::Range<usize>,
+        base: usize,
+        position: &[Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
+        queue: &mut [Queued],
+        reach: f64,
+    ) -> usize {
+        filter_body::<UNIFORM>(offsets, partner, radius, owners, base, position, tangential, reach_flags, queue, reach)
+    }
+    let (uniform, reach) = (uniform_reach.is_some(), uniform_reach.unwrap_or(0.0));
+    let args = (offsets, partner, radius, owners, base, position);
+    if std::arch::is_x86_feature_detected!("avx2") {
+        let (o, p, r, w, b, x) = args;
+        // SAFETY: the processor supports AVX2 (checked just above).
+        unsafe {
+            return if uniform {
+                avx2::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+            } else {
+                avx2::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+            };
+        }
+    }
+    let (o, p, r, w, b, x) = args;
+    if uniform {
+        filter_body::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+    } else {
+        filter_body::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+    }
+}
+
+/// The loop of [`queue_within_reach`]; with `UNIFORM`, every pair's reach is `uniform_reach`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn filter_body<const UNIFORM: bool>(
+    offsets: &[u32],
+    partner: &[u32],
+    radius: &[f64],
+    owners: std::ops::Range<usize>,
+    base: usize,
+    position: &[Vector3<f64>],
+    tangential: &mut [Vector3<f64>],
+    reach_flags: &mut [u8],
+    queue: &mut [Queued],
+    uniform_reach: f64,
+) -> usize {
+    let reach_squared = uniform_reach * uniform_reach;
     // What makes the unchecked reads below sound: every owner and partner indexes `position`
     // from `base` and `radius` (one vectorised pass over the partners).
     let span = position.len();
@@ -272,11 +328,17 @@ fn queue_within_reach(
         for (k, (&j, flag)) in partner[row.clone()].iter().zip(reach_flags[row].iter_mut()).enumerate() {
             let j = j as usize;
             // SAFETY: see the assertion above.
-            let (xj, rj) = unsafe { (position.get_unchecked(j - base), *radius.get_unchecked(j)) };
+            let xj = unsafe { position.get_unchecked(j - base) };
             let d = xi - xj;
-            let reach = ri + rj;
+            let limit = if UNIFORM {
+                reach_squared
+            } else {
+                // SAFETY: see the assertion above.
+                let reach = ri + unsafe { *radius.get_unchecked(j) };
+                reach * reach
+            };
             // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
-            let within = opaque((d.norm_squared() < reach * reach) as u64);
+            let within = opaque((d.norm_squared() < limit) as u64);
             queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 };
             queued += within as usize;
             // Not within reach: the contact (if any) has ended, its history is forgotten.
@@ -516,6 +578,7 @@ impl PairPass<'_> {
             &mut tangential[..pairs],
             &mut reach_flags[..pairs],
             queue,
+            self.uniform.map(|u| u.radius + u.radius),
         );
         if queued % 2 == 1 {
             // An odd last pair: lane 1 repeats it and is discarded.
