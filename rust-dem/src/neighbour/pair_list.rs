@@ -56,10 +56,12 @@ pub struct NeighbourList {
     pub trigger_distance: f64,
     /// Number of builds so far.
     pub builds: u64,
-    /// One byte per pair: 1 when the pair's history may be non-zero (it was within contact
-    /// reach when last evaluated, or got history at the last build), else 0. The two-lane pair
-    /// pass reads these instead of the history of the many pairs out of reach. Not stored in
-    /// restart files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history.
+    /// One byte per pair. Bit 0 ([`REACH_FLAG_HISTORY`]): the pair's history may be non-zero
+    /// (it was within contact reach when last evaluated, or got history at the last build); the
+    /// two-lane pair pass reads it instead of the history of the many pairs out of reach. Bit 1
+    /// ([`REACH_FLAG_HIGHER_ID_OWNER`]): the owner has the higher stable id, so the history
+    /// (kept from the lower-id side) changes sign on the owner's side. Not stored in restart
+    /// files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history and the ids.
     #[serde(skip)]
     pub reach_flags: Vec<u8>,
     #[serde(skip)]
@@ -75,11 +77,32 @@ struct Scratch {
     visited: Vec<u64>,
 }
 
-/// Sets `flags` to 1 for every pair with a non-zero bit in its history, else 0.
-fn reach_flags_from_history(tangential: &[Vector3<f64>], rolling: &[Vector3<f64>], flags: &mut Vec<u8>) {
+/// Bit of [`NeighbourList::reach_flags`]: the pair's history may be non-zero.
+pub const REACH_FLAG_HISTORY: u8 = 1;
+/// Bit of [`NeighbourList::reach_flags`]: the pair's owner has the higher stable id.
+pub const REACH_FLAG_HIGHER_ID_OWNER: u8 = 2;
+
+/// The reach flags of the CSR list `offsets` / `partner` with history `tangential` (and
+/// `rolling`, empty unless kept) and stable ids `id`: [`REACH_FLAG_HISTORY`] for every pair with
+/// a non-zero bit in its history, [`REACH_FLAG_HIGHER_ID_OWNER`] where the owner's id is the
+/// higher one.
+pub fn reach_flags_from_history(
+    offsets: &[u32],
+    partner: &[u32],
+    id: &[u64],
+    tangential: &[Vector3<f64>],
+    rolling: &[Vector3<f64>],
+    flags: &mut Vec<u8>,
+) {
     let bits = |v: &Vector3<f64>| v.x.to_bits() | v.y.to_bits() | v.z.to_bits();
     flags.clear();
-    flags.extend(tangential.iter().enumerate().map(|(k, t)| ((bits(t) | rolling.get(k).map_or(0, bits)) != 0) as u8));
+    for i in 0..offsets.len().saturating_sub(1) {
+        for k in offsets[i] as usize..offsets[i + 1] as usize {
+            let history = (bits(&tangential[k]) | rolling.get(k).map_or(0, bits)) != 0;
+            let higher = id[i] > id[partner[k] as usize];
+            flags.push(history as u8 * REACH_FLAG_HISTORY | higher as u8 * REACH_FLAG_HIGHER_ID_OWNER);
+        }
+    }
 }
 
 /// History of one pair in contact, saved across a rebuild.
@@ -125,16 +148,12 @@ impl NeighbourList {
             .fold(0.0, f64::max)
     }
 
-    /// Rebuilds `reach_flags` from the history (after a restart load) unless it already has
-    /// one entry per pair.
-    pub fn refresh_reach_flags(&mut self) {
+    /// Rebuilds `reach_flags` from the history and the stable ids `id` (after a restart load)
+    /// unless it already has one entry per pair.
+    pub fn refresh_reach_flags(&mut self, id: &[u64]) {
         if self.reach_flags.len() != self.partner.len() {
-            self.set_reach_flags_from_history();
+            reach_flags_from_history(&self.offsets, &self.partner, id, &self.tangential, &self.rolling, &mut self.reach_flags);
         }
-    }
-
-    fn set_reach_flags_from_history(&mut self) {
-        reach_flags_from_history(&self.tangential, &self.rolling, &mut self.reach_flags);
     }
 
     /// Reorders the particles into cell order and rebuilds the pair list, carrying the contact
@@ -281,7 +300,7 @@ impl NeighbourList {
         if self.rolling.capacity() > slack(self.rolling.len()) {
             self.rolling.shrink_to_fit();
         }
-        reach_flags_from_history(&self.tangential, &self.rolling, &mut self.reach_flags);
+        reach_flags_from_history(&self.offsets, &self.partner, &store.id, &self.tangential, &self.rolling, &mut self.reach_flags);
         if self.reach_flags.capacity() > slack(self.reach_flags.len()) {
             self.reach_flags.shrink_to_fit();
         }

@@ -672,7 +672,7 @@ impl Simulation {
             self.wall_candidates.refresh(&self.walls, &s.position, &s.radius, self.neighbours.skin, &self.near_wall);
         }
         let use_candidates = !self.brute_force_walls && self.wall_candidates.matches(&self.walls, self.store.len());
-        self.neighbours.refresh_reach_flags();
+        self.neighbours.refresh_reach_flags(&self.store.id);
         let uniform = *self.uniform_spheres.get_or_insert_with(|| UniformSpheres::of(&self.store.radius, &self.store.mass));
         let gravity = kick.map_or(self.settings.gravity, |k| k.1);
         let ParticleStore {

@@ -22,6 +22,7 @@ use nalgebra::Vector3;
 use super::pair_forces::{OverlapRecord, PairPass};
 use crate::contact::normal_hertz::SQRT_FIVE_SIXTHS;
 use crate::contact::PairProps;
+use crate::neighbour::{REACH_FLAG_HIGHER_ID_OWNER, REACH_FLAG_HISTORY};
 
 /// Two f64 lanes.
 #[derive(Clone, Copy)]
@@ -314,6 +315,7 @@ fn filter_body<const UNIFORM: bool>(
             && tangential.len() == partner.len()
             && reach_flags.len() == partner.len()
             && queue.len() >= partner.len()
+            && partner.len() < 1 << 31
             && (partner.is_empty() || (lowest as usize >= base && (highest as usize) < base + span)),
         "pair pass: inconsistent neighbour list"
     );
@@ -339,7 +341,9 @@ fn filter_body<const UNIFORM: bool>(
             };
             // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
             let within = opaque((d.norm_squared() < limit) as u64);
-            queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 };
+            let old = *flag;
+            let higher = old & REACH_FLAG_HIGHER_ID_OWNER;
+            queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 | u32::from(higher) << 30 };
             queued += within as usize;
             // Not within reach: the contact (if any) has ended, its history is forgotten.
             // `within` itself is unpredictable (in a bed at rest most pairs touch only within
@@ -347,10 +351,10 @@ fn filter_body<const UNIFORM: bool>(
             // pair that has just left reach, which is rare. The history of a pair is read only
             // here and in the kernel (for pairs within reach), so a pair out of reach costs a
             // byte of traffic, not 24.
-            if u64::from(*flag) > within {
+            if u64::from(old & REACH_FLAG_HISTORY) > within {
                 history_row[k] = Vector3::zeros();
             }
-            *flag = within as u8;
+            *flag = higher | within as u8 * REACH_FLAG_HISTORY;
         }
     }
     queued
@@ -401,13 +405,17 @@ impl LaneSpheres {
 }
 
 /// A pair whose centre distance is below the contact reach: owner, partner, and the index of its
-/// history in the task's history slice.
+/// history in the task's history slice with, in bit 31, [`REACH_FLAG_HIGHER_ID_OWNER`] (the
+/// history changes sign on the owner's side).
 #[derive(Clone, Copy, Default)]
 struct Queued {
     owner: u32,
     partner: u32,
     history: u32,
 }
+
+/// The history index part of [`Queued::history`].
+const HISTORY_INDEX: u32 = (1 << 31) - 1;
 
 /// Reused scratch space of one thread.
 #[derive(Default)]
@@ -652,11 +660,10 @@ impl PairPass<'_> {
         let s = &self.particles;
         let [a, b] = queue;
         let (ia, ib, ja, jb) = (a.owner as usize, b.owner as usize, a.partner as usize, b.partner as usize);
-        let (ha, hb) = (a.history as usize, b.history as usize);
+        let (ha, hb) = ((a.history & HISTORY_INDEX) as usize, (b.history & HISTORY_INDEX) as usize);
         // Unchecked reads (see the safety conditions).
         let radius = |i: usize| *s.radius.get_unchecked(i);
         let mass = |i: usize| *s.mass.get_unchecked(i);
-        let id = |i: usize| *s.id.get_unchecked(i);
         #[inline(always)]
         unsafe fn at_base(values: &[Vector3<f64>], i: usize, base: usize) -> &Vector3<f64> {
             values.get_unchecked(i - base)
@@ -679,8 +686,11 @@ impl PairPass<'_> {
                 F2::new(mass(ja), mass(jb)),
             ),
         };
-        let sign_of = |i: usize, j: usize| if id(i) < id(j) { 1.0 } else { -1.0 };
-        let sign = F2::new(sign_of(ia, ja), sign_of(ib, jb));
+        // History is stored from the lower-id side: -1 where the owner has the higher id (bit 31
+        // of the queue entry, from the reach flags of the neighbour build), as `id(i) < id(j)`
+        // gives in the one-pair loop.
+        let sign_of = |q: Queued| f64::from_bits(1.0f64.to_bits() | u64::from(q.history >> 31) << 63);
+        let sign = F2::new(sign_of(a), sign_of(b));
         let dt = F2::splat(self.dt);
         let zero = F2::splat(0.0);
 
@@ -750,7 +760,7 @@ impl PairPass<'_> {
         for lane in 0..used {
             let q = queue[lane];
             let (i, j) = (q.owner as usize, q.partner as usize);
-            *tangential.get_unchecked_mut(q.history as usize) = new_history.lane(lane);
+            *tangential.get_unchecked_mut((q.history & HISTORY_INDEX) as usize) = new_history.lane(lane);
             let f = contact_force.lane(lane);
             *row_force.get_unchecked_mut(i - owner_base) += f;
             *row_torque.get_unchecked_mut(i - owner_base) -= torque_i.lane(lane);
@@ -837,13 +847,16 @@ mod tests {
         let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6, uniform };
         let moved: Vec<Vector3<f64>> =
             position.iter().enumerate().map(|(k, p)| if k % 3 == 0 { p + Vector3::new(2e-4, -1e-4, 0.0) } else { *p }).collect();
+        let mut all_flags = Vec::new();
+        crate::neighbour::reach_flags_from_history(&offsets, &partner, &id, &history, &[], &mut all_flags);
+        assert!(all_flags.iter().any(|f| f & crate::neighbour::REACH_FLAG_HIGHER_ID_OWNER != 0));
         let run = |two_lane: bool, owners: std::ops::Range<usize>| {
             let mut force = vec![Vector3::new(1e-3, 0.0, -2e-3); n];
             let mut torque = vec![Vector3::zeros(); n];
             let pairs = offsets[owners.start] as usize..offsets[owners.end] as usize;
-            let mut tangential = history[pairs].to_vec();
-            // The flags as a neighbour build sets them: 1 where the history is non-zero.
-            let mut flags: Vec<u8> = tangential.iter().map(|h| (*h != Vector3::zeros()) as u8).collect();
+            let mut tangential = history[pairs.clone()].to_vec();
+            // The flags as a neighbour build sets them.
+            let mut flags = all_flags[pairs].to_vec();
             let mut record = OverlapRecord::default();
             // Two passes, the second with some particles moved, so that pairs leave and enter
             // reach with the history (and the two-lane path's reach flags) of the first.
