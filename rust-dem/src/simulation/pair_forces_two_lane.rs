@@ -754,11 +754,7 @@ impl PairPass<'_> {
         let torque_i = active.select3(moment.scale(ri), V2::zero());
         let torque_j = active.select3(moment.scale(rj), V2::zero());
 
-        let overlaps = overlap.lanes();
-        let radii_i = ri.lanes();
-        let radii_j = rj.lanes();
-        for lane in 0..used {
-            let q = queue[lane];
+        for (lane, q) in queue.iter().enumerate().take(used) {
             let (i, j) = (q.owner as usize, q.partner as usize);
             *tangential.get_unchecked_mut((q.history & HISTORY_INDEX) as usize) = new_history.lane(lane);
             let f = contact_force.lane(lane);
@@ -766,6 +762,19 @@ impl PairPass<'_> {
             *row_torque.get_unchecked_mut(i - owner_base) -= torque_i.lane(lane);
             *force.get_unchecked_mut(j - base) -= f;
             *torque.get_unchecked_mut(j - base) -= torque_j.lane(lane);
+        }
+        // The largest overlap so far. Its ratio only grows, so a lane below the threshold of the
+        // record as it is now stays below it after the other lane's update: test both lanes at
+        // once and go lane by lane (as the one-pair loop) only when one is above.
+        let smaller = F2(_mm_min_pd(ri.0, rj.0));
+        if !overlap.gt(F2::splat(record.ratio * 2.0) * smaller).any() {
+            return;
+        }
+        let overlaps = overlap.lanes();
+        let radii_i = ri.lanes();
+        let radii_j = rj.lanes();
+        for (lane, q) in queue.iter().enumerate().take(used) {
+            let (i, j) = (q.owner as usize, q.partner as usize);
             let (ri, rj) = (radii_i[lane], radii_j[lane]);
             let smaller = ri.min(rj);
             let overlap = overlaps[lane];
