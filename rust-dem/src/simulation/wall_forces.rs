@@ -115,10 +115,22 @@ impl WallPass<'_> {
         }
         let mut cursor = 0usize;
         let mut buffer = Vec::new();
-        for i in owners {
-            if self.near_wall[i / 64] & (1 << (i % 64)) == 0 {
-                continue;
-            }
+        // The particles near a wall in increasing order, from the set bits of `near_wall` (a
+        // test of every particle's bit cost more than the contacts of the few near a wall).
+        let near = (owners.start / 64..owners.end.div_ceil(64)).flat_map(|word| {
+            let low = (word * 64).max(owners.start) - word * 64;
+            let high = ((word + 1) * 64).min(owners.end) - word * 64;
+            let in_range = if high > low { (u64::MAX >> (64 - (high - low))) << low } else { 0 };
+            let mut bits = self.near_wall[word] & in_range;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let bit = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    word * 64 + bit
+                })
+            })
+        });
+        for i in near {
             while cursor < old.len() && (old[cursor].particle as usize) < i {
                 cursor += 1;
             }
