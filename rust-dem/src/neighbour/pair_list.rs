@@ -5,7 +5,8 @@
 //! distance at the last build was below `r_i + r_j + skin`; `tangential[k]` (and `rolling[k]` when
 //! the rolling model keeps history) is the contact history of pair `k`, always expressed from
 //! the side of the pair's particle with the lower stable id, so it does not depend on the storage
-//! order. Memory per pair: 4 bytes (partner) + 24 bytes (tangential spring) [+ 24 rolling].
+//! order. Memory per pair: 4 bytes (partner) + 24 bytes (tangential spring) + 1 byte (reach
+//! flag) [+ 24 rolling].
 //!
 //! At a rebuild the particles are first reordered into cell order (slab axis slowest) and the
 //! history of every pair in contact follows its two particles through the permutation (so it is
@@ -55,6 +56,14 @@ pub struct NeighbourList {
     pub trigger_distance: f64,
     /// Number of builds so far.
     pub builds: u64,
+    /// One byte per pair. Bit 0 ([`REACH_FLAG_HISTORY`]): the pair's history may be non-zero
+    /// (it was within contact reach when last evaluated, or got history at the last build); the
+    /// two-lane pair pass reads it instead of the history of the many pairs out of reach. Bit 1
+    /// ([`REACH_FLAG_HIGHER_ID_OWNER`]): the owner has the higher stable id, so the history
+    /// (kept from the lower-id side) changes sign on the owner's side. Not stored in restart
+    /// files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history and the ids.
+    #[serde(skip)]
+    pub reach_flags: Vec<u8>,
     #[serde(skip)]
     scratch: Scratch,
 }
@@ -66,6 +75,34 @@ struct Scratch {
     new_to_old: Vec<u32>,
     old_to_new: Vec<u32>,
     visited: Vec<u64>,
+}
+
+/// Bit of [`NeighbourList::reach_flags`]: the pair's history may be non-zero.
+pub const REACH_FLAG_HISTORY: u8 = 1;
+/// Bit of [`NeighbourList::reach_flags`]: the pair's owner has the higher stable id.
+pub const REACH_FLAG_HIGHER_ID_OWNER: u8 = 2;
+
+/// The reach flags of the CSR list `offsets` / `partner` with history `tangential` (and
+/// `rolling`, empty unless kept) and stable ids `id`: [`REACH_FLAG_HISTORY`] for every pair with
+/// a non-zero bit in its history, [`REACH_FLAG_HIGHER_ID_OWNER`] where the owner's id is the
+/// higher one.
+pub fn reach_flags_from_history(
+    offsets: &[u32],
+    partner: &[u32],
+    id: &[u64],
+    tangential: &[Vector3<f64>],
+    rolling: &[Vector3<f64>],
+    flags: &mut Vec<u8>,
+) {
+    let bits = |v: &Vector3<f64>| v.x.to_bits() | v.y.to_bits() | v.z.to_bits();
+    flags.clear();
+    for i in 0..offsets.len().saturating_sub(1) {
+        for k in offsets[i] as usize..offsets[i + 1] as usize {
+            let history = (bits(&tangential[k]) | rolling.get(k).map_or(0, bits)) != 0;
+            let higher = id[i] > id[partner[k] as usize];
+            flags.push(history as u8 * REACH_FLAG_HISTORY | higher as u8 * REACH_FLAG_HIGHER_ID_OWNER);
+        }
+    }
 }
 
 /// History of one pair in contact, saved across a rebuild.
@@ -109,6 +146,14 @@ impl NeighbourList {
                 d.norm_squared()
             })
             .fold(0.0, f64::max)
+    }
+
+    /// Rebuilds `reach_flags` from the history and the stable ids `id` (after a restart load)
+    /// unless it already has one entry per pair.
+    pub fn refresh_reach_flags(&mut self, id: &[u64]) {
+        if self.reach_flags.len() != self.partner.len() {
+            reach_flags_from_history(&self.offsets, &self.partner, id, &self.tangential, &self.rolling, &mut self.reach_flags);
+        }
     }
 
     /// Reorders the particles into cell order and rebuilds the pair list, carrying the contact
@@ -255,6 +300,10 @@ impl NeighbourList {
         if self.rolling.capacity() > slack(self.rolling.len()) {
             self.rolling.shrink_to_fit();
         }
+        reach_flags_from_history(&self.offsets, &self.partner, &store.id, &self.tangential, &self.rolling, &mut self.reach_flags);
+        if self.reach_flags.capacity() > slack(self.reach_flags.len()) {
+            self.reach_flags.shrink_to_fit();
+        }
 
         // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
         self.chunk_start.clear();
@@ -293,6 +342,7 @@ impl NeighbourList {
             + bytes(&self.partner)
             + bytes(&self.tangential)
             + bytes(&self.rolling)
+            + bytes(&self.reach_flags)
             + bytes(&self.chunk_start)
             + bytes(&self.reference)
             + bytes(&self.scratch.cell_start)

@@ -22,6 +22,7 @@ use nalgebra::Vector3;
 use super::pair_forces::{OverlapRecord, PairPass};
 use crate::contact::normal_hertz::SQRT_FIVE_SIXTHS;
 use crate::contact::PairProps;
+use crate::neighbour::{REACH_FLAG_HIGHER_ID_OWNER, REACH_FLAG_HISTORY};
 
 /// Two f64 lanes.
 #[derive(Clone, Copy)]
@@ -224,14 +225,197 @@ impl LaneProps {
     }
 }
 
+/// The filter pass of [`PairPass::two_lane_with`]: writes the pairs of the rows `offsets`
+/// (the owners `owners`, whose pairs are `partner`, with history `tangential`) whose centre
+/// distance is below the contact reach to the front of `queue` (in list order) and returns how
+/// many there are; the others lose their history. A function of its own so that its loop has
+/// the registers to itself. `uniform_reach`: the contact reach of every pair (m) when all
+/// particles are equal (the same value `ri + rj` gives, so the same test).
+///
+/// # Panics
+/// If a partner or owner does not index `position` (from `base`) and `radius`, or `queue` is
+/// shorter than the number of pairs.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn queue_within_reach(
+    offsets: &[u32],
+    partner: &[u32],
+    radius: &[f64],
+    owners: std::ops::Range<usize>,
+    base: usize,
+    position: &[Vector3<f64>],
+    tangential: &mut [Vector3<f64>],
+    reach_flags: &mut [u8],
+    queue: &mut [Queued],
+    uniform_reach: Option<f64>,
+) -> usize {
+    /// The same loop compiled for AVX2 (three-operand forms save register copies).
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn avx2<const UNIFORM: bool>(
+        offsets: &[u32],
+        partner: &[u32],
+        radius: &[f64],
+        owners: std::ops::Range<usize>,
+        base: usize,
+        position: &[Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
+        queue: &mut [Queued],
+        reach: f64,
+    ) -> usize {
+        filter_body::<UNIFORM>(offsets, partner, radius, owners, base, position, tangential, reach_flags, queue, reach)
+    }
+    let (uniform, reach) = (uniform_reach.is_some(), uniform_reach.unwrap_or(0.0));
+    let args = (offsets, partner, radius, owners, base, position);
+    if std::arch::is_x86_feature_detected!("avx2") {
+        let (o, p, r, w, b, x) = args;
+        // SAFETY: the processor supports AVX2 (checked just above).
+        unsafe {
+            return if uniform {
+                avx2::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+            } else {
+                avx2::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+            };
+        }
+    }
+    let (o, p, r, w, b, x) = args;
+    if uniform {
+        filter_body::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+    } else {
+        filter_body::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+    }
+}
+
+/// The loop of [`queue_within_reach`]; with `UNIFORM`, every pair's reach is `uniform_reach`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn filter_body<const UNIFORM: bool>(
+    offsets: &[u32],
+    partner: &[u32],
+    radius: &[f64],
+    owners: std::ops::Range<usize>,
+    base: usize,
+    position: &[Vector3<f64>],
+    tangential: &mut [Vector3<f64>],
+    reach_flags: &mut [u8],
+    queue: &mut [Queued],
+    uniform_reach: f64,
+) -> usize {
+    let reach_squared = uniform_reach * uniform_reach;
+    // What makes the unchecked reads below sound: every owner and partner indexes `position`
+    // from `base` and `radius` (one vectorised pass over the partners).
+    let span = position.len();
+    let (lowest, highest) = partner.iter().fold((u32::MAX, 0u32), |(lo, hi), &j| (lo.min(j), hi.max(j)));
+    assert!(
+        offsets.len() == owners.len() + 1
+            && owners.start >= base
+            && owners.end <= base + span
+            && radius.len() >= base + span
+            && tangential.len() == partner.len()
+            && reach_flags.len() == partner.len()
+            && queue.len() >= partner.len()
+            && partner.len() < 1 << 31
+            && (partner.is_empty() || (lowest as usize >= base && (highest as usize) < base + span)),
+        "pair pass: inconsistent neighbour list"
+    );
+    let first_pair = offsets[0] as usize;
+    let mut queued = 0usize;
+    for (row, i) in owners.enumerate() {
+        // SAFETY: see the assertion above.
+        let (xi, ri) = unsafe { (*position.get_unchecked(i - base), *radius.get_unchecked(i)) };
+        let row = offsets[row] as usize - first_pair..offsets[row + 1] as usize - first_pair;
+        let history_start = row.start;
+        let history_row = &mut tangential[row.clone()];
+        for (k, (&j, flag)) in partner[row.clone()].iter().zip(reach_flags[row].iter_mut()).enumerate() {
+            let j = j as usize;
+            // SAFETY: see the assertion above.
+            let xj = unsafe { position.get_unchecked(j - base) };
+            let d = xi - xj;
+            let limit = if UNIFORM {
+                reach_squared
+            } else {
+                // SAFETY: see the assertion above.
+                let reach = ri + unsafe { *radius.get_unchecked(j) };
+                reach * reach
+            };
+            // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
+            let within = opaque((d.norm_squared() < limit) as u64);
+            let old = *flag;
+            let higher = old & REACH_FLAG_HIGHER_ID_OWNER;
+            queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 | u32::from(higher) << 30 };
+            queued += within as usize;
+            // Not within reach: the contact (if any) has ended, its history is forgotten.
+            // `within` itself is unpredictable (in a bed at rest most pairs touch only within
+            // rounding), so it must not steer a branch; the one branch left is taken only by a
+            // pair that has just left reach, which is rare. The history of a pair is read only
+            // here and in the kernel (for pairs within reach), so a pair out of reach costs a
+            // byte of traffic, not 24.
+            if u64::from(old & REACH_FLAG_HISTORY) > within {
+                history_row[k] = Vector3::zeros();
+            }
+            *flag = higher | within as u8 * REACH_FLAG_HISTORY;
+        }
+    }
+    queued
+}
+
+/// `x`, through an empty `asm` block, so that the optimiser cannot turn arithmetic on a 0/1
+/// comparison result back into a branch on the comparison.
+#[inline(always)]
+fn opaque(mut x: u64) -> u64 {
+    // SAFETY: the block is empty; it only claims to have changed the register holding `x`.
+    unsafe { std::arch::asm!("/* {0} */", inout(reg) x, options(pure, nomem, nostack, preserves_flags)) };
+    x
+}
+
+/// The radii, contact reach and effective radius and mass of the two lanes' pairs.
+#[derive(Clone, Copy)]
+struct LaneSpheres {
+    ri: F2,
+    rj: F2,
+    reach: F2,
+    effective_radius: F2,
+    effective_mass: F2,
+}
+
+impl LaneSpheres {
+    /// From the radii and masses of the owners (`i`) and partners (`j`): one division for both
+    /// effective quantities, as in the one-pair loop.
+    #[inline(always)]
+    fn pair(ri: F2, rj: F2, mi: F2, mj: F2) -> Self {
+        let reach = ri + rj;
+        let mass_sum = mi + mj;
+        let inverse = F2::splat(1.0) / (reach * mass_sum);
+        LaneSpheres {
+            ri,
+            rj,
+            reach,
+            effective_radius: ri * rj * mass_sum * inverse,
+            effective_mass: mi * mj * reach * inverse,
+        }
+    }
+
+    /// The same for pairs of equal spheres (the same operations, so the same bits).
+    #[inline(always)]
+    fn uniform(u: &super::pair_forces::UniformSpheres) -> Self {
+        let (r, m) = (F2::splat(u.radius), F2::splat(u.mass));
+        Self::pair(r, r, m, m)
+    }
+}
+
 /// A pair whose centre distance is below the contact reach: owner, partner, and the index of its
-/// history in the task's history slice.
+/// history in the task's history slice with, in bit 31, [`REACH_FLAG_HIGHER_ID_OWNER`] (the
+/// history changes sign on the owner's side).
 #[derive(Clone, Copy, Default)]
 struct Queued {
     owner: u32,
     partner: u32,
     history: u32,
 }
+
+/// The history index part of [`Queued::history`].
+const HISTORY_INDEX: u32 = (1 << 31) - 1;
 
 /// Reused scratch space of one thread.
 #[derive(Default)]
@@ -267,6 +451,7 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
     ) -> OverlapRecord {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
@@ -274,10 +459,36 @@ impl PairPass<'_> {
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: the processor supports AVX2 (checked just above).
                 unsafe {
-                    self.two_lane_avx2(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+                    self.two_lane_avx2(
+                        owners,
+                        base,
+                        position,
+                        velocity,
+                        angular_velocity,
+                        force,
+                        torque,
+                        tangential,
+                        reach_flags,
+                        queue,
+                        row_force,
+                        row_torque,
+                    )
                 }
             } else {
-                self.two_lane_with(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+                self.two_lane_with(
+            owners,
+            base,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential,
+            reach_flags,
+            queue,
+            row_force,
+            row_torque,
+        )
             }
         })
     }
@@ -300,11 +511,25 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
         queue: &mut Vec<Queued>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
     ) -> OverlapRecord {
-        self.two_lane_with(owners, base, position, velocity, angular_velocity, force, torque, tangential, queue, row_force, row_torque)
+        self.two_lane_with(
+            owners,
+            base,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential,
+            reach_flags,
+            queue,
+            row_force,
+            row_torque,
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -319,6 +544,7 @@ impl PairPass<'_> {
         force: &mut [Vector3<f64>],
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
         queue: &mut Vec<Queued>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
@@ -343,35 +569,25 @@ impl PairPass<'_> {
             "pair pass: inconsistent slices"
         );
         let uniform = (self.table.material_count() == 1).then(|| LaneProps::splat(self.table.pair(0, 0)));
+        let spheres = self.uniform.map(|u| LaneSpheres::uniform(&u));
         // Room for every pair plus the duplicate of an odd last pair; written by index so the
         // append has no branch. Entries are written before they are read, so stale entries of
         // an earlier call need no clearing.
         if queue.len() < pairs + 2 {
             queue.resize(pairs + 2, Queued::default());
         }
-        let mut queued = 0usize;
-        let partner = &self.partner[first_pair..last_pair];
-        let tangential = &mut tangential[..pairs];
-        for i in owners.clone() {
-            let xi = position[i - base];
-            let ri = s.radius[i];
-            let row = self.offsets[i] as usize - first_pair..self.offsets[i + 1] as usize - first_pair;
-            for k in row {
-                let j = partner[k] as usize;
-                let d = xi - position[j - base];
-                let reach = ri + s.radius[j];
-                let within = d.norm_squared() < reach * reach;
-                queue[queued] = Queued { owner: i as u32, partner: j as u32, history: k as u32 };
-                queued += within as usize;
-                // Not within reach: the contact (if any) has ended, its history is forgotten
-                // (+0 by a bit mask: a select here would go through memory).
-                let keep = (within as u64).wrapping_neg();
-                let history = &mut tangential[k];
-                for c in history.iter_mut() {
-                    *c = f64::from_bits(c.to_bits() & keep);
-                }
-            }
-        }
+        let mut queued = queue_within_reach(
+            &self.offsets[owners.start..owners.end + 1],
+            &self.partner[first_pair..last_pair],
+            s.radius,
+            owners.clone(),
+            base,
+            position,
+            &mut tangential[..pairs],
+            &mut reach_flags[..pairs],
+            queue,
+            self.uniform.map(|u| u.radius + u.radius),
+        );
         if queued % 2 == 1 {
             // An odd last pair: lane 1 repeats it and is discarded.
             queue[queued] = queue[queued - 1];
@@ -392,6 +608,7 @@ impl PairPass<'_> {
                 [q[0], q[1]],
                 used,
                 uniform.as_ref(),
+                spheres.as_ref(),
                 base,
                 owner_base,
                 position,
@@ -427,6 +644,7 @@ impl PairPass<'_> {
         queue: [Queued; 2],
         used: usize,
         uniform: Option<&LaneProps>,
+        spheres: Option<&LaneSpheres>,
         base: usize,
         owner_base: usize,
         position: &[Vector3<f64>],
@@ -442,11 +660,10 @@ impl PairPass<'_> {
         let s = &self.particles;
         let [a, b] = queue;
         let (ia, ib, ja, jb) = (a.owner as usize, b.owner as usize, a.partner as usize, b.partner as usize);
-        let (ha, hb) = (a.history as usize, b.history as usize);
+        let (ha, hb) = ((a.history & HISTORY_INDEX) as usize, (b.history & HISTORY_INDEX) as usize);
         // Unchecked reads (see the safety conditions).
         let radius = |i: usize| *s.radius.get_unchecked(i);
         let mass = |i: usize| *s.mass.get_unchecked(i);
-        let id = |i: usize| *s.id.get_unchecked(i);
         #[inline(always)]
         unsafe fn at_base(values: &[Vector3<f64>], i: usize, base: usize) -> &Vector3<f64> {
             values.get_unchecked(i - base)
@@ -460,17 +677,24 @@ impl PairPass<'_> {
             }
         };
         let LaneProps { youngs, shear, beta, friction, damping_scale } = props;
-        let ri = F2::new(radius(ia), radius(ib));
-        let rj = F2::new(radius(ja), radius(jb));
-        let mi = F2::new(mass(ia), mass(ib));
-        let mj = F2::new(mass(ja), mass(jb));
-        let sign_of = |i: usize, j: usize| if id(i) < id(j) { 1.0 } else { -1.0 };
-        let sign = F2::new(sign_of(ia, ja), sign_of(ib, jb));
+        let LaneSpheres { ri, rj, reach, effective_radius, effective_mass } = match spheres {
+            Some(s) => *s,
+            None => LaneSpheres::pair(
+                F2::new(radius(ia), radius(ib)),
+                F2::new(radius(ja), radius(jb)),
+                F2::new(mass(ia), mass(ib)),
+                F2::new(mass(ja), mass(jb)),
+            ),
+        };
+        // History is stored from the lower-id side: -1 where the owner has the higher id (bit 31
+        // of the queue entry, from the reach flags of the neighbour build), as `id(i) < id(j)`
+        // gives in the one-pair loop.
+        let sign_of = |q: Queued| f64::from_bits(1.0f64.to_bits() | u64::from(q.history >> 31) << 63);
+        let sign = F2::new(sign_of(a), sign_of(b));
         let dt = F2::splat(self.dt);
         let zero = F2::splat(0.0);
 
         let d = V2::load(&at(position, ia), &at(position, ib)).sub(V2::load(&at(position, ja), &at(position, jb)));
-        let reach = ri + rj;
         let distance = d.norm_squared().sqrt();
         let overlap = reach - distance;
         // `!(overlap > 0)`: touching only within rounding, no force and no history.
@@ -482,10 +706,6 @@ impl PairPass<'_> {
         let relative_velocity = V2::load(&at(velocity, ia), &at(velocity, ib))
             .sub(V2::load(&at(velocity, ja), &at(velocity, jb)))
             .sub(w_sum.cross(n));
-        let mass_sum = mi + mj;
-        let inverse = F2::splat(1.0) / (reach * mass_sum);
-        let effective_radius = ri * rj * mass_sum * inverse;
-        let effective_mass = mi * mj * reach * inverse;
 
         // Normal law (normal_hertz.rs, same operation order).
         let normal_speed = relative_velocity.dot(n);
@@ -534,18 +754,27 @@ impl PairPass<'_> {
         let torque_i = active.select3(moment.scale(ri), V2::zero());
         let torque_j = active.select3(moment.scale(rj), V2::zero());
 
-        let overlaps = overlap.lanes();
-        let radii_i = ri.lanes();
-        let radii_j = rj.lanes();
-        for lane in 0..used {
-            let q = queue[lane];
+        for (lane, q) in queue.iter().enumerate().take(used) {
             let (i, j) = (q.owner as usize, q.partner as usize);
-            *tangential.get_unchecked_mut(q.history as usize) = new_history.lane(lane);
+            *tangential.get_unchecked_mut((q.history & HISTORY_INDEX) as usize) = new_history.lane(lane);
             let f = contact_force.lane(lane);
             *row_force.get_unchecked_mut(i - owner_base) += f;
             *row_torque.get_unchecked_mut(i - owner_base) -= torque_i.lane(lane);
             *force.get_unchecked_mut(j - base) -= f;
             *torque.get_unchecked_mut(j - base) -= torque_j.lane(lane);
+        }
+        // The largest overlap so far. Its ratio only grows, so a lane below the threshold of the
+        // record as it is now stays below it after the other lane's update: test both lanes at
+        // once and go lane by lane (as the one-pair loop) only when one is above.
+        let smaller = F2(_mm_min_pd(ri.0, rj.0));
+        if !overlap.gt(F2::splat(record.ratio * 2.0) * smaller).any() {
+            return;
+        }
+        let overlaps = overlap.lanes();
+        let radii_i = ri.lanes();
+        let radii_j = rj.lanes();
+        for (lane, q) in queue.iter().enumerate().take(used) {
+            let (i, j) = (q.owner as usize, q.partner as usize);
             let (ri, rj) = (radii_i[lane], radii_j[lane]);
             let smaller = ri.min(rj);
             let overlap = overlaps[lane];
@@ -563,7 +792,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use super::super::pair_forces::{OverlapRecord, PairPass, ParticleView};
+    use super::super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
     use crate::contact::{ContactModel, Material, PairTable, RestitutionDamping};
 
     // Reference: the one-pair loop `run_hertz_mindlin` (itself checked against
@@ -577,13 +806,14 @@ mod tests {
             Material { density: 2500.0, youngs_modulus: 1e7, poisson_ratio: 0.3, restitution: 0.9, friction: 0.3, rolling_friction: 0.0 },
             Material { density: 7800.0, youngs_modulus: 5e7, poisson_ratio: 0.25, restitution: 0.5, friction: 0.6, rolling_friction: 0.0 },
         ];
-        // Two materials, and one (the path that loads the properties once).
-        for count in [2usize, 1] {
-            check_bits(&mut rng, &materials[..count]);
+        // Two materials, and one (the path that loads the properties once); unequal spheres, and
+        // equal ones (the path that uses the pair quantities of equal spheres as constants).
+        for (count, equal) in [(2usize, false), (1, false), (1, true)] {
+            check_bits(&mut rng, &materials[..count], equal);
         }
     }
 
-    fn check_bits(rng: &mut ChaCha8Rng, materials: &[Material]) {
+    fn check_bits(rng: &mut ChaCha8Rng, materials: &[Material], equal: bool) {
         let table = PairTable::with_damping(materials, RestitutionDamping::Tsuji).unwrap();
         let model = ContactModel::from_names("hertz", "mindlin", "none").unwrap();
         let n = 400;
@@ -593,7 +823,7 @@ mod tests {
         let mut id = Vec::new();
         for k in 0..n {
             position.push(Vector3::new(rng.gen_range(0.0..0.02), rng.gen_range(0.0..0.02), rng.gen_range(0.0..0.02)));
-            radius.push(rng.gen_range(0.8e-3..1.2e-3));
+            radius.push(if equal { 1.05e-3 } else { rng.gen_range(0.8e-3..1.2e-3) });
             material.push(rng.gen_range(0..materials.len() as u16));
             id.push(((k * 7919) % 1009) as u64);
         }
@@ -621,17 +851,31 @@ mod tests {
             .map(|k| if k % 3 == 0 { Vector3::zeros() } else { Vector3::new(rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5)) })
             .collect();
         let particles = ParticleView { radius: &radius, mass: &mass, inertia: &inertia, id: &id, material: &material };
-        let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6 };
+        let uniform = UniformSpheres::of(&radius, &mass);
+        assert_eq!(uniform.is_some(), equal);
+        let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6, uniform };
+        let moved: Vec<Vector3<f64>> =
+            position.iter().enumerate().map(|(k, p)| if k % 3 == 0 { p + Vector3::new(2e-4, -1e-4, 0.0) } else { *p }).collect();
+        let mut all_flags = Vec::new();
+        crate::neighbour::reach_flags_from_history(&offsets, &partner, &id, &history, &[], &mut all_flags);
+        assert!(all_flags.iter().any(|f| f & crate::neighbour::REACH_FLAG_HIGHER_ID_OWNER != 0));
         let run = |two_lane: bool, owners: std::ops::Range<usize>| {
             let mut force = vec![Vector3::new(1e-3, 0.0, -2e-3); n];
             let mut torque = vec![Vector3::zeros(); n];
             let pairs = offsets[owners.start] as usize..offsets[owners.end] as usize;
-            let mut tangential = history[pairs].to_vec();
-            let record: OverlapRecord = if two_lane {
-                pass.run_hertz_mindlin_two_lane(owners, 0, &position, &velocity, &angular, &mut force, &mut torque, &mut tangential)
-            } else {
-                pass.run_hertz_mindlin(owners, 0, &position, &velocity, &angular, &mut force, &mut torque, &mut tangential)
-            };
+            let mut tangential = history[pairs.clone()].to_vec();
+            // The flags as a neighbour build sets them.
+            let mut flags = all_flags[pairs].to_vec();
+            let mut record = OverlapRecord::default();
+            // Two passes, the second with some particles moved, so that pairs leave and enter
+            // reach with the history (and the two-lane path's reach flags) of the first.
+            for x in [&position, &moved] {
+                record = if two_lane {
+                    pass.run_hertz_mindlin_two_lane(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential, &mut flags)
+                } else {
+                    pass.run_hertz_mindlin(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential)
+                };
+            }
             (force, torque, tangential, record)
         };
         let bits = |v: &[Vector3<f64>]| v.iter().flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
