@@ -476,19 +476,19 @@ impl PairPass<'_> {
                 }
             } else {
                 self.two_lane_with(
-            owners,
-            base,
-            position,
-            velocity,
-            angular_velocity,
-            force,
-            torque,
-            tangential,
-            reach_flags,
-            queue,
-            row_force,
-            row_torque,
-        )
+                    owners,
+                    base,
+                    position,
+                    velocity,
+                    angular_velocity,
+                    force,
+                    torque,
+                    tangential,
+                    reach_flags,
+                    queue,
+                    row_force,
+                    row_torque,
+                )
             }
         })
     }
