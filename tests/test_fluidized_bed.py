@@ -64,6 +64,7 @@ drag, see cases/README.md). Di Felice instead of Gidaspow in (a): 137.7 Pa =
 below Ergun's).
 """
 
+import base64
 import json
 import math
 import os
@@ -120,22 +121,19 @@ def wen_yu_minimum_fluidization_velocity():
 
 
 def read_vtp(path):
-    """Point arrays of a rust-dem .vtp file (appended raw, little endian,
-    UInt64 headers): {name: array}, 'Points' included."""
-    with open(path, "rb") as handle:
-        data = handle.read()
-    marker = data.index(b'<AppendedData encoding="raw">')
-    start = data.index(b"_", marker) + 1
-    header = data[:marker].decode()
+    """Point arrays of a rust-dem .vtp file (inline binary: base64 of a UInt64
+    byte count and the little-endian values): {name: array}, 'Points' included."""
+    with open(path) as handle:
+        text = handle.read()
     types = {"Float64": "<f8", "Int64": "<i8", "UInt64": "<u8"}
     arrays = {}
     for match in re.finditer(
-        r'<DataArray type="(\w+)" Name="(\w+)" NumberOfComponents="(\d+)"[^>]*offset="(\d+)"', header
+        r'<DataArray type="(\w+)" Name="(\w+)" NumberOfComponents="(\d+)"[^>]*format="binary">([^<]*)</DataArray>', text
     ):
-        kind, name, components, offset = match.group(1), match.group(2), int(match.group(3)), int(match.group(4))
-        begin = start + offset
-        size = int.from_bytes(data[begin:begin + 8], "little")
-        values = np.frombuffer(data[begin + 8:begin + 8 + size], dtype=types[kind])
+        kind, name, components = match.group(1), match.group(2), int(match.group(3))
+        block = base64.b64decode(match.group(4))
+        size = int.from_bytes(block[:8], "little")
+        values = np.frombuffer(block[8:8 + size], dtype=types[kind])
         arrays[name] = values.reshape(-1, components) if components > 1 else values
     return arrays
 

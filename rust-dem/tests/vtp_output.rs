@@ -1,6 +1,7 @@
 //! Particle output: a `.vtp` written and parsed back by an independent reader of the VTK XML
-//! appended-raw layout (the VTK file-format specification, "VTK XML formats", appended data with a
-//! UInt64 header), and the ParaView `.series` index across writes and a restart.
+//! inline binary layout (the VTK file-format specification, "VTK XML formats": format="binary",
+//! base64 of a UInt64 byte count and the data), and the ParaView `.series` index across writes and
+//! a restart.
 //! Opening the files in ParaView itself is checked by bench/check-vtp-paraview.sh (pvbatch).
 
 use std::path::PathBuf;
@@ -29,21 +30,42 @@ struct Parsed {
     arrays: Vec<(String, String, usize, Vec<u8>)>,
 }
 
+/// Decodes standard base64 with padding (RFC 4648).
+fn decode_base64(text: &str) -> Vec<u8> {
+    let value = |c: u8| -> u32 {
+        match c {
+            b'A'..=b'Z' => (c - b'A') as u32,
+            b'a'..=b'z' => (c - b'a' + 26) as u32,
+            b'0'..=b'9' => (c - b'0' + 52) as u32,
+            b'+' => 62,
+            b'/' => 63,
+            other => panic!("not base64: {other}"),
+        }
+    };
+    let bytes = text.trim().as_bytes();
+    assert_eq!(bytes.len() % 4, 0, "base64 length");
+    let mut out = Vec::new();
+    for quad in bytes.chunks(4) {
+        let pad = quad.iter().filter(|c| **c == b'=').count();
+        let word = quad.iter().take(4 - pad).enumerate().fold(0u32, |w, (k, c)| w | value(*c) << (18 - 6 * k));
+        out.extend_from_slice(&word.to_be_bytes()[1..4 - pad]);
+    }
+    out
+}
+
 fn parse(bytes: &[u8]) -> Parsed {
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let at = bytes.windows(marker.len()).position(|w| w == marker).expect("AppendedData");
-    let header = String::from_utf8(bytes[..at].to_vec()).expect("XML header is text");
-    let underscore = at + marker.len() + bytes[at + marker.len()..].iter().position(|b| *b == b'_').unwrap();
-    let data = &bytes[underscore + 1..];
+    let header = String::from_utf8(bytes.to_vec()).expect("the whole file is text");
     let mut arrays = Vec::new();
-    for tag in header.split('<').filter(|t| t.starts_with("DataArray")) {
-        let name = attribute(tag, "Name").unwrap().to_string();
-        let kind = attribute(tag, "type").unwrap().to_string();
-        let components: usize = attribute(tag, "NumberOfComponents").unwrap().parse().unwrap();
-        assert_eq!(attribute(tag, "format"), Some("appended"));
-        let offset: usize = attribute(tag, "offset").unwrap().parse().unwrap();
-        let length = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
-        arrays.push((name, kind, components, data[offset + 8..offset + 8 + length].to_vec()));
+    for tag in header.split("<DataArray").skip(1) {
+        let (start, rest) = tag.split_once('>').expect("DataArray start tag");
+        let name = attribute(start, "Name").unwrap().to_string();
+        let kind = attribute(start, "type").unwrap().to_string();
+        let components: usize = attribute(start, "NumberOfComponents").unwrap().parse().unwrap();
+        assert_eq!(attribute(start, "format"), Some("binary"));
+        let block = decode_base64(rest.split_once("</DataArray>").expect("DataArray end tag").0);
+        let length = u64::from_le_bytes(block[..8].try_into().unwrap()) as usize;
+        assert_eq!(block.len(), 8 + length, "{name}: byte count header");
+        arrays.push((name, kind, components, block[8..].to_vec()));
     }
     Parsed { header, arrays }
 }
@@ -131,7 +153,7 @@ fn vtp_round_trip_keeps_every_value_bit_for_bit() {
     // One vertex cell per particle: connectivity 0..n, offsets 1..=n.
     assert_eq!(parsed.ints("connectivity"), (0..37).collect::<Vec<i128>>());
     assert_eq!(parsed.ints("offsets"), (1..=37).collect::<Vec<i128>>());
-    assert!(bytes.ends_with(b"</AppendedData>\n</VTKFile>\n"));
+    assert!(bytes.ends_with(b"</PolyData>\n</VTKFile>\n"));
 }
 
 #[test]

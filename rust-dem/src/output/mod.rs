@@ -1,4 +1,4 @@
-//! Particle output for ParaView: one VTK XML PolyData file (`.vtp`, appended raw binary) per write
+//! Particle output for ParaView: one VTK XML PolyData file (`.vtp`, inline base64 binary) per write
 //! time with id, diameter, velocity, angular velocity and force, and a ParaView `.series` index.
 
 mod series;

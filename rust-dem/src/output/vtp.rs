@@ -2,10 +2,13 @@
 //!
 //! Layout: points (Float64), one vertex cell per particle (Int64 connectivity and offsets), point
 //! data `id` (UInt64), `diameter` (m), `velocity` (m/s), `angular_velocity` (rad/s), `force` (N),
-//! and any extra scalar or vector fields the caller passes; field data `TimeValue` (s). All arrays
-//! are in one appended block of raw little-endian binary, each preceded by its byte count as a
-//! UInt64 (`header_type="UInt64"`), which ParaView 5.x and VTK >= 6 read. The file is written to a
-//! temporary name and renamed, so a reader never sees half a file.
+//! and any extra scalar or vector fields the caller passes; field data `TimeValue` (s). Each array
+//! is inline binary (`format="binary"`): base64 of its byte count as a UInt64
+//! (`header_type="UInt64"`) followed by its little-endian values, which ParaView 5.x and VTK >= 6
+//! read. Not an appended raw block: with the expat of an up-to-date Debian 12 (2.5.0-1+deb12u2,
+//! the reparse-deferral fix of CVE-2023-52425) ParaView 5.11's reader stops at raw appended data
+//! ("not well-formed (invalid token)"); base64 is ordinary character data. The file is written to
+//! a temporary name and renamed, so a reader never sees half a file.
 
 use std::io::Write;
 use std::path::Path;
@@ -138,17 +141,16 @@ pub fn vtp_bytes(frame: &ParticleFrame) -> DemResult<Vec<u8>> {
     };
 
     let mut xml = String::new();
-    let mut appended: Vec<u8> = Vec::new();
-    let mut declare = |xml: &mut String, array: &Array, indent: &str, extra: &str| {
+    let declare = |xml: &mut String, array: &Array, indent: &str, extra: &str| {
+        let mut block = Vec::with_capacity(8 + array.bytes.len());
+        block.extend_from_slice(&(array.bytes.len() as u64).to_le_bytes());
+        block.extend_from_slice(&array.bytes);
         xml.push_str(&format!(
-            "{indent}<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"{extra} format=\"appended\" offset=\"{}\"/>\n",
-            array.vtk_type,
-            array.name,
-            array.components,
-            appended.len()
+            "{indent}<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"{extra} format=\"binary\">",
+            array.vtk_type, array.name, array.components
         ));
-        appended.extend_from_slice(&(array.bytes.len() as u64).to_le_bytes());
-        appended.extend_from_slice(&array.bytes);
+        base64_into(&block, xml);
+        xml.push_str("</DataArray>\n");
     };
     xml.push_str("<?xml version=\"1.0\"?>\n");
     xml.push_str("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n");
@@ -168,12 +170,24 @@ pub fn vtp_bytes(frame: &ParticleFrame) -> DemResult<Vec<u8>> {
     xml.push_str("      </Points>\n      <Verts>\n");
     declare(&mut xml, &connectivity, "        ", "");
     declare(&mut xml, &offsets, "        ", "");
-    xml.push_str("      </Verts>\n    </Piece>\n  </PolyData>\n");
-    xml.push_str("  <AppendedData encoding=\"raw\">\n   _");
-    let mut out = xml.into_bytes();
-    out.extend_from_slice(&appended);
-    out.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
-    Ok(out)
+    xml.push_str("      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+    Ok(xml.into_bytes())
+}
+
+/// Appends the base64 encoding (RFC 4648, standard alphabet, `=` padding) of `bytes` to `out`.
+fn base64_into(bytes: &[u8], out: &mut String) {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    out.reserve(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let word = (chunk[0] as u32) << 16 | (*chunk.get(1).unwrap_or(&0) as u32) << 8 | *chunk.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ALPHABET[(word >> (18 - 6 * k)) as usize & 63] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
