@@ -13,6 +13,8 @@ couplingSettings.smoothing_type =
     rust::String(std::string(demSettings.smoothingType()));
 couplingSettings.smoothing_length = demSettings.smoothingLength();
 couplingSettings.dem_time_step_fraction = demSettings.demTimeStepFraction();
+couplingSettings.interpolation =
+    rust::String(std::string(demSettings.interpolation()));
 
 rust::Box<dem::Coupling> coupling =
     demBridge::newCoupling(couplingSettings, mesh.nCells());

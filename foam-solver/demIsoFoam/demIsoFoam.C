@@ -86,6 +86,7 @@ Description
 #include "fvOptions.H"
 #include "CorrectPhi.H"
 #include "zeroGradientFvPatchFields.H"
+#include "volPointInterpolation.H"
 
 #include <cmath>
 #include <cstdio>

@@ -22,6 +22,14 @@ if (demParticles)
         )
     );
 
+    // U at the mesh points for interpolation cellPoint, with OpenFOAM's own
+    // boundary treatment (a no-slip wall's points are zero)
+    vectorField UPoints;
+    if (demSettings.interpolation() == "cellPoint")
+    {
+        UPoints = volPointInterpolation::New(mesh).interpolate(U)().primitiveField();
+    }
+
     try
     {
         const demBridge::fpTrapGuard guard;
@@ -29,6 +37,7 @@ if (demParticles)
         (
             runTime.deltaTValue(),
             demBridge::constSlice(U.primitiveField()),
+            demBridge::constSlice(UPoints),
             demBridge::constSlice(gradP.primitiveField()),
             demBridge::constSlice(divTau.primitiveField()),
             demBridge::constSlice(rho.primitiveField()),

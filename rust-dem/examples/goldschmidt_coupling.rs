@@ -20,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use rust_dem::coupling::drag::{DragInput, DragModel};
 use rust_dem::coupling::mesh_builder::{box_mesh, BoxMeshSpec};
 use rust_dem::coupling::void_fraction::VoidFractionModel;
-use rust_dem::coupling::{CouplingSettings, FaceWeightScheme, MeshCoupling, Smoothing};
+use rust_dem::coupling::{CouplingSettings, FaceWeightScheme, InterpolationScheme, MeshCoupling, Smoothing};
 
 fn main() {
     let mut steps = 50usize;
@@ -54,7 +54,7 @@ fn main() {
     let n_cells = mesh.n_cells();
     let clock = Instant::now();
     let settings =
-        CouplingSettings { void_fraction_model: model, smoothing, void_fraction_min: 0.3, face_weights: FaceWeightScheme::Orthogonal };
+        CouplingSettings { void_fraction_model: model, smoothing, void_fraction_min: 0.3, face_weights: FaceWeightScheme::Orthogonal, interpolation: InterpolationScheme::MappingWeights };
     let coupling = MeshCoupling::new(mesh, settings).expect("coupling");
     let setup_ms = 1e3 * clock.elapsed().as_secs_f64();
 
@@ -102,7 +102,7 @@ fn main() {
     for step in 0..steps {
         let clock = Instant::now();
         let u_last = coupling.fluid_velocity_at_particles(&last, &fluid).expect("u");
-        let fields = coupling.exchange_fields(&last, &last_beta, &velocities).expect("fields");
+        let fields = coupling.exchange_fields(&last, &last_beta, &velocities, &[]).expect("fields");
         let forces: Vec<Vector3<f64>> = (0..n).map(|p| last_beta[p] * (u_last[p] - velocities[p])).collect();
         let balance = coupling.momentum_balance(&fields, &fluid, &forces).expect("balance");
         assert!(balance.relative_mismatch < 1e-10, "step {step}: mismatch {:e}", balance.relative_mismatch);
@@ -134,7 +134,7 @@ fn main() {
         let beta = beta_of(&mapped, &u, &velocities);
         times[2] += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
-        let fields = coupling.exchange_fields(&mapped, &beta, &velocities).expect("fields");
+        let fields = coupling.exchange_fields(&mapped, &beta, &velocities, &[]).expect("fields");
         times[3] += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
         let us = fields.solid_velocity();

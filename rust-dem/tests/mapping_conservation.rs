@@ -186,6 +186,7 @@ fn mesh_coupling_pipeline_conserves_and_bounds() {
         smoothing: Smoothing::from_name("diffusion", None, 0.002).expect("valid"),
         void_fraction_min: eps_min,
         face_weights: FaceWeightScheme::Orthogonal,
+        interpolation: rust_dem::coupling::InterpolationScheme::MappingWeights,
     };
     let coupling = MeshCoupling::new(mesh([12, 12, 12], 0.012, true), settings).expect("builds");
     let (positions, radii) = particles(120, 0.012, 0.002, 8);

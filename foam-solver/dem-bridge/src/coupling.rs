@@ -6,6 +6,8 @@
 
 use std::fmt;
 
+use rust_dem::coupling::InterpolationScheme;
+
 use crate::ffi::CouplingSettings;
 use crate::particle_step::ParticleState;
 
@@ -76,6 +78,7 @@ fn check_settings(settings: &CouplingSettings) -> Result<(), BridgeError> {
     check_name("coupling", &settings.coupling_mode, &COUPLING_MODES)?;
     check_name("voidFractionModel", &settings.void_fraction_model, &VOID_FRACTION_MODELS)?;
     check_name("smoothing.type", &settings.smoothing_type, &SMOOTHING_TYPES)?;
+    check_name("interpolation", &settings.interpolation, &InterpolationScheme::NAMES)?;
     check_range("voidFractionMin", settings.void_fraction_min, "0 < value < 1", |value| {
         value > 0.0 && value < 1.0
     })?;
@@ -164,6 +167,7 @@ mod tests {
             smoothing_type: "none".into(),
             smoothing_length: 0.0,
             dem_time_step_fraction: 0.2,
+            interpolation: "mappingWeights".into(),
         }
     }
 
@@ -207,6 +211,10 @@ mod tests {
         settings.smoothing_type = "gauss".into();
         let error = new_coupling(&settings, 1).expect_err("unknown smoothing");
         assert!(error.0.contains("'smoothing.type' is 'gauss'; valid choices: none, diffusion"));
+        let mut settings = defaults();
+        settings.interpolation = "cellpoint".into();
+        let error = new_coupling(&settings, 1).expect_err("misspelt interpolation");
+        assert!(error.0.contains("'interpolation' is 'cellpoint'; valid choices: mappingWeights, cell, inverseDistance, cellPoint"), "{error}");
     }
 
     #[test]

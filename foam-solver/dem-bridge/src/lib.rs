@@ -36,6 +36,10 @@ pub mod ffi {
         pub smoothing_length: f64,
         /// `demTimeStepFraction`: chi of eq. 17, dt_DEM = chi * dt_Rayleigh, in (0, 0.5].
         pub dem_time_step_fraction: f64,
+        /// `interpolation`: the fluid velocity the drag sees: "mappingWeights" (the particle's
+        /// own mapping weights), "cell" (its centre cell's) or "inverseDistance" (the centre
+        /// cell and its face neighbours); the last two through a lagged explicit correction.
+        pub interpolation: String,
     }
 
     /// One entry of `materials` in demProperties (SI units; see rust-dem `Material`).
@@ -233,6 +237,7 @@ pub mod ffi {
             self: &mut Coupling,
             dt_fluid: f64,
             u: &[f64],
+            u_points: &[f64],
             grad_p: &[f64],
             div_tau: &[f64],
             rho: &[f64],

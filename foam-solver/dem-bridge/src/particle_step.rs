@@ -10,7 +10,13 @@
 //! Newton's third law is exact by construction: the beta and mapping weights assembled into
 //! Ksl and Us at the end of step k are kept and used for the particle drag of step k + 1 with the
 //! fluid velocity the fluid solved for in step k (the velocity that felt that Ksl). The check
-//! of that balance is reported every step (`StepReport::momentum_mismatch`).
+//! of that balance is reported every step (`StepReport::momentum_mismatch`). With an
+//! `interpolation` other than `mappingWeights` the particles also see the lagged correction d
+//! (`MeshCoupling::seen_velocity_correction`, from the velocity of step k - 1), kept with beta,
+//! and the fluid gets its reaction in `forceDensity`, so the balance stays exact.
+//!
+//! In the mapping and beta of that step, the correction is part of the fluid velocity the
+//! particles see: the slip speed of the drag correlation is |W U + d - v|.
 //!
 //! The fluid forces on the particles are frozen over the DEM sub-steps of one fluid step (the
 //! fluid is frozen too); that is stable while dt_fluid is small against the particle relaxation
@@ -24,7 +30,7 @@ use rust_dem::coupling::drag::{DragInput, DragModel};
 use rust_dem::coupling::void_fraction::{bound_solid_volume, void_fraction_from_solid, sphere_volume, MappingResult};
 use rust_dem::coupling::{
     vectors_from_flat, CouplingSettings as MeshSettings, FaceWeightScheme, FoamMesh, MappedParticles, MeshArrays,
-    MeshCoupling, PatchInfo, Smoothing,
+    InterpolationScheme, MeshCoupling, PatchInfo, Smoothing,
 };
 use rust_dem::coupling::void_fraction::VoidFractionModel;
 use rust_dem::output::{ParticleFrame, VtpSeries};
@@ -45,9 +51,18 @@ pub struct ParticleState {
     drag: DragModel,
     pressure_gradient: bool,
     viscous_stress: bool,
-    /// Mapping and beta of the end of the last step (what the fluid's Ksl, Us were built from).
-    last: Option<(MappedParticles, Vec<f64>)>,
+    /// Mapping, beta and velocity correction of the end of the last step (what the fluid's Ksl,
+    /// Us and forceDensity were built from).
+    last: Option<LastExchange>,
     description: String,
+}
+
+/// What the fluid's exchange fields of the last step were built from.
+#[derive(Clone)]
+struct LastExchange {
+    mapped: MappedParticles,
+    beta: Vec<f64>,
+    correction: Vec<Vector3<f64>>,
 }
 
 fn bridge<E: std::fmt::Display>(context: &str) -> impl Fn(E) -> BridgeError + '_ {
@@ -97,13 +112,26 @@ impl ParticleState {
         Ok(MappedParticles { mapping, void_fraction, bounding })
     }
 
-    /// beta of every particle from the mapped eps and the fluid's u, rho, mu (0 outside the mesh).
-    fn beta(&self, mapped: &MappedParticles, u: &[Vector3<f64>], rho: &[f64], mu: &[f64]) -> Result<Vec<f64>, BridgeError> {
-        let store = self.simulation.particles();
-        let fluid_velocity = self
+    /// The lagged velocity correction of `interpolation` (zeros for mappingWeights).
+    fn correction(&self, mapped: &MappedParticles, u: &[Vector3<f64>], u_points: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, BridgeError> {
+        self.mesh_coupling
+            .seen_velocity_correction(mapped, &self.simulation.particles().position, u, u_points)
+            .map_err(bridge("fluid velocity at the particles"))
+    }
+
+    /// The fluid velocity each particle sees: the balanced W U plus the correction.
+    fn seen_velocity(&self, mapped: &MappedParticles, u: &[Vector3<f64>], correction: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, BridgeError> {
+        let balanced = self
             .mesh_coupling
             .fluid_velocity_at_particles(mapped, u)
             .map_err(bridge("fluid velocity at the particles"))?;
+        Ok(balanced.iter().zip(correction).map(|(b, d)| b + d).collect())
+    }
+
+    /// beta of every particle from the mapped eps, the fluid's rho, mu and the velocity the
+    /// particles see (0 outside the mesh).
+    fn beta(&self, mapped: &MappedParticles, fluid_velocity: &[Vector3<f64>], rho: &[f64], mu: &[f64]) -> Result<Vec<f64>, BridgeError> {
+        let store = self.simulation.particles();
         let mut beta = vec![0.0; store.len()];
         for i in 0..store.len() {
             let m = &mapped.mapping;
@@ -192,6 +220,7 @@ impl Coupling {
             smoothing,
             void_fraction_min: self.settings.void_fraction_min,
             face_weights: FaceWeightScheme::Orthogonal,
+            interpolation: InterpolationScheme::from_name(&self.settings.interpolation).map_err(bridge("constant/demProperties"))?,
         };
         let mesh_coupling = MeshCoupling::new(mesh, mesh_settings).map_err(bridge("dem-bridge: coupling setup"))?;
         let description = format!(
@@ -216,13 +245,21 @@ impl Coupling {
         if restarted {
             let beta_file = restart.with_file_name("beta.bin");
             if let Ok(bytes) = std::fs::read(&beta_file) {
-                let beta: Vec<f64> = bytes
+                let values: Vec<f64> = bytes
                     .chunks_exact(8)
                     .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
                     .collect();
-                if beta.len() == state.simulation.particle_count() {
+                // beta, then (written since the correction exists) the correction's components
+                let n = state.simulation.particle_count();
+                if values.len() == n || values.len() == 4 * n {
+                    let beta = values[..n].to_vec();
+                    let correction = if values.len() == 4 * n {
+                        values[n..].chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect()
+                    } else {
+                        vec![Vector3::zeros(); n]
+                    };
                     let mapped = state.map(&mut 0.0)?;
-                    state.last = Some((mapped, beta));
+                    state.last = Some(LastExchange { mapped, beta, correction });
                 }
             }
         }
@@ -251,6 +288,7 @@ impl Coupling {
         &mut self,
         dt_fluid: f64,
         u: &[f64],
+        u_points: &[f64],
         grad_p: &[f64],
         div_tau: &[f64],
         rho: &[f64],
@@ -299,6 +337,7 @@ impl Coupling {
         check_length("Us", us.len(), 3 * n)?;
         check_length("forceDensity", force_density.len(), 3 * n)?;
         let u = vectors_from_flat("U", u).map_err(bridge("dem-bridge"))?;
+        let u_points = vectors_from_flat("U at points", u_points).map_err(bridge("dem-bridge"))?;
         let grad_p = vectors_from_flat("grad(p)", grad_p).map_err(bridge("dem-bridge"))?;
         let div_tau = vectors_from_flat("div(tau)", div_tau).map_err(bridge("dem-bridge"))?;
         let (mut mapping_seconds, mut smoothing_seconds) = (0.0, 0.0);
@@ -311,18 +350,17 @@ impl Coupling {
         let n_particles = state.simulation.particle_count();
         let forces_on = mode != "off";
         if forces_on && n_particles > 0 {
-            let (mapped, beta) = match state.last.take() {
-                Some(last) if last.1.len() == n_particles => last,
+            let LastExchange { mapped, beta, correction } = match state.last.take() {
+                Some(last) if last.beta.len() == n_particles => last,
                 _ => {
                     let mapped = state.map(&mut smoothing_seconds)?;
-                    let beta = state.beta(&mapped, &u, rho, mu)?;
-                    (mapped, beta)
+                    let correction = state.correction(&mapped, &u, &u_points)?;
+                    let seen = state.seen_velocity(&mapped, &u, &correction)?;
+                    let beta = state.beta(&mapped, &seen, rho, mu)?;
+                    LastExchange { mapped, beta, correction }
                 }
             };
-            let fluid_velocity = state
-                .mesh_coupling
-                .fluid_velocity_at_particles(&mapped, &u)
-                .map_err(bridge("fluid velocity at the particles"))?;
+            let fluid_velocity = state.seen_velocity(&mapped, &u, &correction)?;
             let store = state.simulation.particles();
             let drag: Vec<Vector3<f64>> = (0..n_particles)
                 .map(|i| (fluid_velocity[i] - store.velocity[i]) * beta[i])
@@ -330,7 +368,7 @@ impl Coupling {
             if mode == "twoWay" {
                 let fields = state
                     .mesh_coupling
-                    .exchange_fields(&mapped, &beta, &store.velocity)
+                    .exchange_fields(&mapped, &beta, &store.velocity, &correction)
                     .map_err(bridge("exchange fields"))?;
                 let balance = state
                     .mesh_coupling
@@ -400,18 +438,23 @@ impl Coupling {
             voidfraction.copy_from_slice(&mapped.void_fraction);
         }
         if forces_on {
-            let beta = state.beta(&mapped, &u, rho, mu)?;
+            let correction = state.correction(&mapped, &u, &u_points)?;
+            let seen = state.seen_velocity(&mapped, &u, &correction)?;
+            let beta = state.beta(&mapped, &seen, rho, mu)?;
             if mode == "twoWay" {
                 let fields = state
                     .mesh_coupling
-                    .exchange_fields(&mapped, &beta, &state.simulation.particles().velocity)
+                    .exchange_fields(&mapped, &beta, &state.simulation.particles().velocity, &correction)
                     .map_err(bridge("exchange fields"))?;
                 ksl.copy_from_slice(&fields.ksl);
                 for (cell, velocity) in fields.solid_velocity().iter().enumerate() {
                     us[3 * cell..3 * cell + 3].copy_from_slice(&to_array(velocity));
                 }
+                for (cell, force) in fields.explicit_force.iter().enumerate() {
+                    force_density[3 * cell..3 * cell + 3].copy_from_slice(&to_array(force));
+                }
             }
-            state.last = Some((mapped.clone(), beta));
+            state.last = Some(LastExchange { mapped: mapped.clone(), beta, correction });
         }
         mapping_seconds += clock.elapsed().as_secs_f64() - (smoothing_seconds - smoothing_before);
         let (eps_min, eps_max) = mapped
@@ -453,10 +496,12 @@ impl Coupling {
             std::fs::create_dir_all(directory).map_err(bridge(restart_file))?;
         }
         state.simulation.save_restart(restart).map_err(bridge("particle restart"))?;
-        // The beta the fluid's last Ksl was built from; the next step's particle drag needs it
-        // (see the module doc), so a restarted run continues bit for bit.
-        if let Some((_, beta)) = &state.last {
-            let bytes: Vec<u8> = beta.iter().flat_map(|b| b.to_le_bytes()).collect();
+        // The beta (and velocity correction) the fluid's last Ksl and forceDensity were built
+        // from; the next step's particle drag needs them (see the module doc), so a restarted
+        // run continues bit for bit.
+        if let Some(last) = &state.last {
+            let correction = last.correction.iter().flat_map(|d| [d.x, d.y, d.z]);
+            let bytes: Vec<u8> = last.beta.iter().copied().chain(correction).flat_map(|b| b.to_le_bytes()).collect();
             std::fs::write(restart.with_file_name("beta.bin"), bytes).map_err(bridge(restart_file))?;
         }
         Ok(())
@@ -503,6 +548,7 @@ mod tests {
             smoothing_type: "none".into(),
             smoothing_length: 0.0,
             dem_time_step_fraction: 0.2,
+            interpolation: "mappingWeights".into(),
         }
     }
 
@@ -546,6 +592,10 @@ mod tests {
 
     /// A 4 x 4 x 4 box of 5 mm cells handed over as the solver does.
     fn coupling_on_box(mode: &str) -> Box<Coupling> {
+        coupling_with(settings(mode))
+    }
+
+    fn coupling_with(settings: CouplingSettings) -> Box<Coupling> {
         let mesh = box_mesh(&BoxMeshSpec::regular([4, 4, 4], Vector3::zeros(), Vector3::repeat(0.02))).expect("box mesh");
         let flat = |v: &[Vector3<f64>]| v.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>();
         let mut face_points = Vec::new();
@@ -559,7 +609,7 @@ mod tests {
             .iter()
             .map(|p| PatchEntry { name: p.name.clone(), start: p.start, size: p.size, type_name: "wall".into() })
             .collect();
-        let mut coupling = new_coupling(&settings(mode), mesh.n_cells()).expect("settings");
+        let mut coupling = new_coupling(&settings, mesh.n_cells()).expect("settings");
         coupling
             .set_mesh(
                 &flat(mesh.points()),
@@ -597,7 +647,7 @@ mod tests {
         let (mut ksl, mut us, mut force_density) = (vec![0.0; n], vec![0.0; 3 * n], vec![0.0; 3 * n]);
         for step in 0..3 {
             let report = coupling
-                .step(1e-3, &u, &grad_p, &vec![0.0; 3 * n], &rho, &mu, &mut eps, &mut ksl, &mut us, &mut force_density)
+                .step(1e-3, &u, &[], &grad_p, &vec![0.0; 3 * n], &rho, &mu, &mut eps, &mut ksl, &mut us, &mut force_density)
                 .expect("step");
             assert_eq!(report.particles, n_particles);
             assert!(report.sub_steps >= 2);
@@ -612,6 +662,40 @@ mod tests {
         assert!(((solid - particles) / particles).abs() < 1e-12, "{solid} vs {particles}");
         assert!(ksl.iter().any(|&k| k > 0.0));
         assert!(force_density.iter().all(|&f| f == 0.0), "model A: nothing exchanged explicitly");
+    }
+
+    #[test]
+    fn cell_point_interpolation_balances_through_the_force_density() {
+        // Reference: Newton's third law of the exchange with a lagged interpolation correction
+        // (rust-dem exchange module doc), 1e-10 relative; the correction's reaction reaches the
+        // fluid as forceDensity. The flow varies in space so that cellPoint differs from the
+        // mapping weights; point values of a linear field are its exact values at the points.
+        let cell_point = || CouplingSettings { interpolation: "cellPoint".into(), ..settings("twoWay") };
+        let mut coupling = coupling_with(cell_point());
+        coupling.set_particles(&setup(&["pressureGradient"], "glass"), ".", "").expect("particles");
+        let mesh = box_mesh(&BoxMeshSpec::regular([4, 4, 4], Vector3::zeros(), Vector3::repeat(0.02))).expect("box mesh");
+        let flow = |x: &Vector3<f64>| [2.0 * x.y, 0.05 + 3.0 * x.x, -x.z];
+        let u: Vec<f64> = mesh.cell_centres().iter().flat_map(flow).collect();
+        let u_points: Vec<f64> = mesh.points().iter().flat_map(flow).collect();
+        let n = mesh.n_cells();
+        let grad_p: Vec<f64> = (0..n).flat_map(|_| [0.0, -9810.0, 0.0]).collect();
+        let (rho, mu) = (vec![1000.0; n], vec![1e-3; n]);
+        let mut eps = vec![1.0; n];
+        let (mut ksl, mut us, mut force_density) = (vec![0.0; n], vec![0.0; 3 * n], vec![0.0; 3 * n]);
+        let error = coupling
+            .step(1e-3, &u, &[], &grad_p, &vec![0.0; 3 * n], &rho, &mu, &mut eps, &mut ksl, &mut us, &mut force_density)
+            .expect_err("cellPoint without point values");
+        assert!(error.0.contains("U at the mesh points (interpolation cellPoint)"), "{error}");
+        let mut coupling = coupling_with(cell_point());
+        coupling.set_particles(&setup(&["pressureGradient"], "glass"), ".", "").expect("particles");
+        for _ in 0..3 {
+            let report = coupling
+                .step(1e-3, &u, &u_points, &grad_p, &vec![0.0; 3 * n], &rho, &mu, &mut eps, &mut ksl, &mut us, &mut force_density)
+                .expect("step");
+            assert!(report.momentum_mismatch >= 0.0 && report.momentum_mismatch < 1e-10, "{report:?}");
+        }
+        let largest = force_density.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        assert!(largest > 1e-6, "the correction reaches the fluid: max |f| = {largest:e} N/m3");
     }
 
     #[test]

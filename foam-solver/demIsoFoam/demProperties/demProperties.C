@@ -131,6 +131,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
     voidFractionModel_("centre"),
     voidFractionMin_(0.3),
     smoothingType_("none"),
+    interpolation_("mappingWeights"),
     smoothingLength_(0),
     demTimeStepFraction_(0.2),
     particleWriteInterval_(0),
@@ -163,6 +164,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
             "voidFractionMin",
             "smoothing",
             "demTimeStepFraction",
+            "interpolation",
             "particles",
             "particleWriteInterval",
             // the particle side, read in createParticles.H
@@ -193,6 +195,15 @@ Foam::demProperties::demProperties(const fvMesh& mesh)
         "voidFractionModel",
         {"centre", "divided"},
         voidFractionModel_,
+        false
+    );
+
+    interpolation_ = readChoice
+    (
+        dict,
+        "interpolation",
+        {"mappingWeights", "cell", "inverseDistance", "cellPoint"},
+        interpolation_,
         false
     );
 
@@ -308,6 +319,7 @@ void Foam::demProperties::print(Ostream& os) const
         << "    coupling             " << coupling_ << nl
         << "    voidFractionModel    " << voidFractionModel_ << nl
         << "    voidFractionMin      " << voidFractionMin_ << nl
+        << "    interpolation        " << interpolation_ << nl
         << "    smoothing            { type " << smoothingType_
         << "; length " << smoothingLength_ << "; }" << nl
         << "    demTimeStepFraction  " << demTimeStepFraction_ << nl

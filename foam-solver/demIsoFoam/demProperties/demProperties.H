@@ -26,6 +26,7 @@ Usage
     coupling            twoWay;     // off | oneWay | twoWay
     voidFractionModel   divided;    // centre | divided
     voidFractionMin     0.3;        // eps_min, 0 < value < 1
+    interpolation       mappingWeights; // | cell | inverseDistance | cellPoint
     smoothing
     {
         type            diffusion;  // none | diffusion
@@ -41,6 +42,7 @@ Usage
         coupling            | off, oneWay, twoWay              | required
         voidFractionModel   | centre, divided                  | centre
         voidFractionMin     | lower bound of mapped eps        | 0.3
+        interpolation       | mappingWeights, cell, inverseDistance, cellPoint | mappingWeights
         smoothing/type      | none, diffusion                  | none
         smoothing/length    | smoothing length lambda (m)      | 0
         demTimeStepFraction | dt_DEM/dt_Rayleigh (eq. 17)      | 0.2
@@ -91,6 +93,7 @@ class demProperties
         word voidFractionModel_;
         scalar voidFractionMin_;
         word smoothingType_;
+        word interpolation_;
         scalar smoothingLength_;
         scalar demTimeStepFraction_;
 
@@ -156,6 +159,7 @@ public:
         scalar voidFractionMin() const { return voidFractionMin_; }
 
         const word& smoothingType() const { return smoothingType_; }
+        const word& interpolation() const { return interpolation_; }
 
         //- Smoothing length lambda (m)
         scalar smoothingLength() const { return smoothingLength_; }

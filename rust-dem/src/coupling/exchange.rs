@@ -10,6 +10,14 @@
 //! the fluid velocity smoothed by the same operator: sum_j V_j Ksl_s,j U_j = sum_j V_j Ksl_j U~_j
 //! because V A^-1 is symmetric. [`momentum_balance`] computes both sides so the solver can assert
 //! the balance each step, whatever interpolation it uses.
+//!
+//! Another interpolation I (say inverse distance, which lets a particle in a dense cell feel the
+//! faster gas of its neighbours, as OpenFOAM's DPMFoam does with cellPoint) is made exact the way
+//! DPMFoam's semi-implicit source is: the particle sees u_i = (W U)_i + d_i with the lagged
+//! correction d_i = (I U_old)_i - (W U_old)_i, and the fluid gets the correction's reaction as an
+//! explicit force density f_j = -sum_i w_ij beta_i d_i / V_j ([`add_explicit_drag`]). The
+//! implicit part stays W^T beta W, so the balance holds to round-off every step, and at a steady
+//! state the drag is beta (I U - v) on both sides.
 
 use nalgebra::Vector3;
 
@@ -25,6 +33,9 @@ pub struct ExchangeFields {
     pub ksl: Vec<f64>,
     /// Ksl*Us = sum_i w_ij beta_i v_i / V_j (kg/m2/s2).
     pub ksl_us: Vec<Vector3<f64>>,
+    /// The explicit part of the drag on the fluid, f_j = -sum_i w_ij beta_i d_i / V_j (N/m3;
+    /// zero unless an interpolation other than the mapping weights adds it, see the module docs).
+    pub explicit_force: Vec<Vector3<f64>>,
 }
 
 impl ExchangeFields {
@@ -57,7 +68,32 @@ pub fn assemble_exchange(
         ksl[cell] /= volume;
         ksl_us[cell] /= *volume;
     }
-    Ok(ExchangeFields { ksl, ksl_us })
+    let explicit_force = vec![Vector3::zeros(); mesh.n_cells()];
+    Ok(ExchangeFields { ksl, ksl_us, explicit_force })
+}
+
+/// Adds the fluid's share of the lagged interpolation correction d_i (m/s per particle) to
+/// `fields.explicit_force` with the mapping weights (module docs); call before smoothing.
+pub fn add_explicit_drag(
+    fields: &mut ExchangeFields,
+    mesh: &FoamMesh,
+    weights: &ParticleCellWeights,
+    beta: &[f64],
+    correction: &[Vector3<f64>],
+) -> CouplingResult<()> {
+    for (what, got) in [("drag coefficients beta", beta.len()), ("velocity corrections", correction.len())] {
+        if got != weights.n_particles() {
+            return Err(CouplingError::LengthMismatch { what: what.to_string(), got, expected: weights.n_particles() });
+        }
+    }
+    if fields.explicit_force.len() != mesh.n_cells() {
+        return Err(CouplingError::LengthMismatch { what: "explicit force density".to_string(), got: fields.explicit_force.len(), expected: mesh.n_cells() });
+    }
+    let volumes = mesh.cell_volumes();
+    for (particle, cell, weight) in weights.entries() {
+        fields.explicit_force[cell] -= correction[particle] * (weight * beta[particle] / volumes[cell]);
+    }
+    Ok(())
 }
 
 /// Drag force beta_i (u_i - v_i) (N) on every particle; the three slices must be equally long.
@@ -79,8 +115,8 @@ pub fn drag_forces(beta: &[f64], fluid_velocities: &[Vector3<f64>], particle_vel
 pub struct MomentumBalance {
     /// sum_i F_drag,i: the force the fluid exerts on the particles (N).
     pub force_on_particles: Vector3<f64>,
-    /// sum_j V_j (Ksl_j U_j - (Ksl Us)_j): minus the exchange source integrated over the mesh,
-    /// i.e. the force the particles take from the fluid (N).
+    /// sum_j V_j (Ksl_j U_j - (Ksl Us)_j - f_j): minus the exchange source integrated over the
+    /// mesh, i.e. the force the particles take from the fluid (N).
     pub exchange_integral: Vector3<f64>,
     /// |difference| / sum_i |F_drag,i| (0 when there is no drag at all).
     pub relative_mismatch: f64,
@@ -93,7 +129,12 @@ pub fn momentum_balance(
     fluid_velocity: &[Vector3<f64>],
     particle_drag_forces: &[Vector3<f64>],
 ) -> CouplingResult<MomentumBalance> {
-    for (what, got) in [("fluid velocity", fluid_velocity.len()), ("Ksl", exchange.ksl.len()), ("KslUs", exchange.ksl_us.len())] {
+    for (what, got) in [
+        ("fluid velocity", fluid_velocity.len()),
+        ("Ksl", exchange.ksl.len()),
+        ("KslUs", exchange.ksl_us.len()),
+        ("explicit force density", exchange.explicit_force.len()),
+    ] {
         if got != mesh.n_cells() {
             return Err(CouplingError::LengthMismatch { what: what.to_string(), got, expected: mesh.n_cells() });
         }
@@ -102,14 +143,16 @@ pub fn momentum_balance(
     let scale: f64 = particle_drag_forces.iter().map(|force| force.norm()).sum();
     let mut exchange_integral = Vector3::zeros();
     for cell in 0..mesh.n_cells() {
-        exchange_integral += mesh.cell_volumes()[cell] * (exchange.ksl[cell] * fluid_velocity[cell] - exchange.ksl_us[cell]);
+        exchange_integral += mesh.cell_volumes()[cell]
+            * (exchange.ksl[cell] * fluid_velocity[cell] - exchange.ksl_us[cell] - exchange.explicit_force[cell]);
     }
     let difference = (force_on_particles - exchange_integral).norm();
     let relative_mismatch = if scale > 0.0 { difference / scale } else { difference };
     Ok(MomentumBalance { force_on_particles, exchange_integral, relative_mismatch })
 }
 
-/// Smooths Ksl and each component of KslUs with `operator` (eq. 14); integrals are conserved.
+/// Smooths Ksl, each component of KslUs and the explicit force density with `operator` (eq. 14);
+/// integrals are conserved.
 pub fn smooth_exchange(operator: &SmoothingOperator, fields: &ExchangeFields) -> CouplingResult<ExchangeFields> {
     // All four in one solve.
     let components: [Vec<f64>; 3] = std::array::from_fn(|axis| fields.ksl_us.iter().map(|value| value[axis]).collect());
@@ -118,7 +161,12 @@ pub fn smooth_exchange(operator: &SmoothingOperator, fields: &ExchangeFields) ->
         ["Ksl", "KslUs.x", "KslUs.y", "KslUs.z"],
     )?;
     let ksl_us = (0..ksl.len()).map(|cell| Vector3::new(x[cell], y[cell], z[cell])).collect();
-    Ok(ExchangeFields { ksl, ksl_us })
+    let explicit_force = if fields.explicit_force.iter().any(|f| *f != Vector3::zeros()) {
+        operator.smooth_vectors(&fields.explicit_force, "explicit drag")?.0
+    } else {
+        fields.explicit_force.clone()
+    };
+    Ok(ExchangeFields { ksl, ksl_us, explicit_force })
 }
 
 /// The fluid velocity each particle sees for an exact momentum balance (m/s):
@@ -237,5 +285,40 @@ mod tests {
         let u_idw = interpolate(InterpolationScheme::InverseDistance, &c.mesh, &c.mapping.weights, &c.mapping.centre_cells, &c.positions, &c.fluid, Vector3::zeros()).expect("i");
         let idw = momentum_balance(&c.mesh, &exchange, &c.fluid, &drag_forces(&c.beta, &u_idw, &c.velocities).expect("forces")).expect("balance");
         assert!(idw.relative_mismatch > 1e-6);
+    }
+
+    #[test]
+    fn balance_is_exact_with_a_lagged_interpolation_correction() {
+        // Inverse distance seen through d = I U_old - W U_old, U_old the step before's velocity.
+        let c = case();
+        let u_old: Vec<Vector3<f64>> = c.fluid.iter().enumerate().map(|(j, u)| u * 0.9 + Vector3::new(0.01 * (j % 7) as f64, 0.0, -0.02)).collect();
+        for operator in [None, Some(SmoothingOperator::new(&c.mesh, 0.006, FaceWeightScheme::Orthogonal).expect("op"))] {
+            let smoothing = operator.as_ref();
+            let idw = interpolate(InterpolationScheme::InverseDistance, &c.mesh, &c.mapping.weights, &c.mapping.centre_cells, &c.positions, &u_old, Vector3::zeros()).expect("i");
+            let balanced_old = balanced_fluid_velocity(&c.mapping.weights, &u_old, smoothing).expect("u");
+            let correction: Vec<Vector3<f64>> = idw.iter().zip(&balanced_old).map(|(a, b)| a - b).collect();
+            assert!(correction.iter().map(|d| d.norm()).fold(0.0, f64::max) > 1e-3, "the correction is not trivial");
+            let mut exchange = assemble_exchange(&c.mesh, &c.mapping.weights, &c.beta, &c.velocities).expect("assemble");
+            add_explicit_drag(&mut exchange, &c.mesh, &c.mapping.weights, &c.beta, &correction).expect("explicit");
+            let exchange = match smoothing {
+                Some(op) => smooth_exchange(op, &exchange).expect("smooth"),
+                None => exchange,
+            };
+            let seen: Vec<Vector3<f64>> = balanced_fluid_velocity(&c.mapping.weights, &c.fluid, smoothing)
+                .expect("u")
+                .iter()
+                .zip(&correction)
+                .map(|(u, d)| u + d)
+                .collect();
+            let forces = drag_forces(&c.beta, &seen, &c.velocities).expect("forces");
+            let balance = momentum_balance(&c.mesh, &exchange, &c.fluid, &forces).expect("balance");
+            println!("lagged inverse distance (smoothing {}): relative mismatch {:.2e}", smoothing.is_some(), balance.relative_mismatch);
+            assert!(balance.relative_mismatch < 1e-10, "mismatch {:e}", balance.relative_mismatch);
+            // Without the explicit part the same forces do not balance: the check can fail.
+            let mut implicit_only = exchange.clone();
+            implicit_only.explicit_force.iter_mut().for_each(|f| *f = Vector3::zeros());
+            let off = momentum_balance(&c.mesh, &implicit_only, &c.fluid, &forces).expect("balance");
+            assert!(off.relative_mismatch > 1e-6, "mismatch {:e}", off.relative_mismatch);
+        }
     }
 }

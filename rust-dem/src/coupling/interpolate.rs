@@ -11,8 +11,8 @@
 //!   cell centres, continuous between them; smoother velocities seen by the particles, but the
 //!   exchanged momentum no longer balances to round-off - the mismatch is what `exchange` reports).
 //!
-//! The OpenFOAM `cellPoint` scheme (tet-decomposed linear interpolation from point values) is not
-//! implemented.
+//! - `cellPoint`: OpenFOAM's tet-decomposed linear interpolation from the cell value and point
+//!   values (`cell_point`); it needs the point values, so [`interpolate`] refuses it.
 
 use std::ops::{Add, Mul};
 
@@ -31,11 +31,13 @@ pub enum InterpolationScheme {
     Cell,
     /// Inverse-distance over the centre cell and its face neighbours.
     InverseDistance,
+    /// OpenFOAM's cellPoint (`cell_point_interpolate`, from point values).
+    CellPoint,
 }
 
 impl InterpolationScheme {
     /// Valid names.
-    pub const NAMES: [&'static str; 3] = ["mappingWeights", "cell", "inverseDistance"];
+    pub const NAMES: [&'static str; 4] = ["mappingWeights", "cell", "inverseDistance", "cellPoint"];
 
     /// The scheme for a name; an unknown name lists the valid ones.
     pub fn from_name(name: &str) -> CouplingResult<Self> {
@@ -43,6 +45,7 @@ impl InterpolationScheme {
             "mappingWeights" => Ok(Self::MappingWeights),
             "cell" => Ok(Self::Cell),
             "inverseDistance" => Ok(Self::InverseDistance),
+            "cellPoint" => Ok(Self::CellPoint),
             _ => Err(CouplingError::UnknownModel {
                 entry: "interpolation".to_string(),
                 name: name.to_string(),
@@ -78,6 +81,13 @@ where
             expected: n_particles,
         });
     }
+    if scheme == InterpolationScheme::CellPoint {
+        return Err(CouplingError::InvalidValue {
+            entry: "interpolation".to_string(),
+            value: "cellPoint".to_string(),
+            valid: "cellPoint needs point values: use cell_point_interpolate".to_string(),
+        });
+    }
     let centres = mesh.cell_centres();
     let values = (0..n_particles)
         .map(|particle| match scheme {
@@ -104,6 +114,7 @@ where
                     sum * (1.0 / total)
                 }
             },
+            InterpolationScheme::CellPoint => unreachable!("refused above"),
         })
         .collect();
     Ok(values)
@@ -137,6 +148,7 @@ mod tests {
         let cell_values = at(InterpolationScheme::Cell);
         assert_eq!(weighted[1], field[cell]);
         assert_eq!(cell_values[1], field[cell]);
-        assert!(InterpolationScheme::from_name("cellPoint").unwrap_err().to_string().contains("mappingWeights, cell, inverseDistance"));
+        assert!(InterpolationScheme::from_name("cellpoint").unwrap_err().to_string().contains("mappingWeights, cell, inverseDistance, cellPoint"));
+        assert!(interpolate(InterpolationScheme::CellPoint, &mesh, &mapping.weights, &mapping.centre_cells, &positions, &field, 0.0).is_err());
     }
 }

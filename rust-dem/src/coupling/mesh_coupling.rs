@@ -7,12 +7,19 @@
 //! -> bounding to [eps_min, 1] with volume redistribution -> Ksl, KslUs from beta and the same
 //! weights -> smoothing of Ksl and KslUs. The fluid velocity handed to the drag is
 //! `balanced_fluid_velocity` (mapping weights, smoothed alike), so the drag on the particles and
-//! the exchange term balance to round-off; [`MeshCoupling::momentum_balance`] checks it.
+//! the exchange term balance to round-off; [`MeshCoupling::momentum_balance`] checks it. With
+//! another `interpolation` the particles see it through a lagged correction whose reaction the
+//! fluid gets explicitly, and the balance still holds (see `exchange`).
 
 use nalgebra::Vector3;
 
 use super::coupling_error::CouplingResult;
-use super::exchange::{assemble_exchange, balanced_fluid_velocity, momentum_balance, smooth_exchange, ExchangeFields, MomentumBalance};
+use super::exchange::{
+    add_explicit_drag, assemble_exchange, balanced_fluid_velocity, momentum_balance, smooth_exchange, ExchangeFields, MomentumBalance,
+};
+use super::cell_point::cell_point_interpolate;
+use super::coupling_error::CouplingError;
+use super::interpolate::{interpolate, InterpolationScheme};
 use super::locate::CellLocator;
 use super::mesh::FoamMesh;
 use super::smoothing::{FaceWeightScheme, Smoothing, SmoothingOperator};
@@ -29,6 +36,8 @@ pub struct CouplingSettings {
     pub void_fraction_min: f64,
     /// Face weights of the smoothing Laplacian (default `Orthogonal`, |S_f|/|d_f|).
     pub face_weights: FaceWeightScheme,
+    /// `interpolation`: the fluid velocity the drag sees (default `MappingWeights`).
+    pub interpolation: InterpolationScheme,
 }
 
 /// The void fraction of one coupling step.
@@ -98,9 +107,51 @@ impl MeshCoupling {
         balanced_fluid_velocity(&mapped.mapping.weights, fluid_velocity, self.smoothing.as_ref())
     }
 
-    /// Ksl and KslUs (smoothed if on) from per-particle beta (kg/s) and velocities (m/s).
-    pub fn exchange_fields(&self, mapped: &MappedParticles, beta: &[f64], particle_velocities: &[Vector3<f64>]) -> CouplingResult<ExchangeFields> {
-        let fields = assemble_exchange(&self.mesh, &mapped.mapping.weights, beta, particle_velocities)?;
+    /// The lagged correction d_i = (I U)_i - (W U)_i that brings the velocity each particle sees
+    /// from the balanced one to the `interpolation` scheme's (m/s; all zero for `MappingWeights`).
+    /// `point_velocity`: U at the mesh points, needed by `CellPoint` only (else may be empty).
+    pub fn seen_velocity_correction(
+        &self,
+        mapped: &MappedParticles,
+        positions: &[Vector3<f64>],
+        fluid_velocity: &[Vector3<f64>],
+        point_velocity: &[Vector3<f64>],
+    ) -> CouplingResult<Vec<Vector3<f64>>> {
+        let scheme = self.settings.interpolation;
+        if scheme == InterpolationScheme::MappingWeights {
+            return Ok(vec![Vector3::zeros(); positions.len()]);
+        }
+        let balanced = self.fluid_velocity_at_particles(mapped, fluid_velocity)?;
+        let m = &mapped.mapping;
+        let seen = if scheme == InterpolationScheme::CellPoint {
+            if point_velocity.len() != self.mesh.points().len() {
+                return Err(CouplingError::LengthMismatch {
+                    what: "U at the mesh points (interpolation cellPoint)".to_string(),
+                    got: point_velocity.len(),
+                    expected: self.mesh.points().len(),
+                });
+            }
+            let bases = self.locator.tet_base_points();
+            cell_point_interpolate(&self.mesh, bases, &m.centre_cells, positions, fluid_velocity, point_velocity, Vector3::zeros())?
+        } else {
+            interpolate(scheme, &self.mesh, &m.weights, &m.centre_cells, positions, fluid_velocity, Vector3::zeros())?
+        };
+        Ok(seen.iter().zip(&balanced).map(|(s, b)| s - b).collect())
+    }
+
+    /// Ksl, KslUs and the explicit drag of the velocity `correction` (an empty slice: none),
+    /// smoothed if on, from per-particle beta (kg/s) and velocities (m/s).
+    pub fn exchange_fields(
+        &self,
+        mapped: &MappedParticles,
+        beta: &[f64],
+        particle_velocities: &[Vector3<f64>],
+        correction: &[Vector3<f64>],
+    ) -> CouplingResult<ExchangeFields> {
+        let mut fields = assemble_exchange(&self.mesh, &mapped.mapping.weights, beta, particle_velocities)?;
+        if !correction.is_empty() {
+            add_explicit_drag(&mut fields, &self.mesh, &mapped.mapping.weights, beta, correction)?;
+        }
         match &self.smoothing {
             Some(operator) => smooth_exchange(operator, &fields),
             None => Ok(fields),

@@ -2,6 +2,7 @@
 //! (eq. 13 weights), smoothing (eq. 14), drag correlations and other fluid forces (eq. 12), fluid
 //! values at particles and the exchange fields of the implicit drag with their momentum balance.
 
+mod cell_point;
 mod coupling_error;
 pub mod drag;
 mod envelope_cholesky;
@@ -16,6 +17,7 @@ mod mesh_coupling;
 mod smoothing;
 pub mod void_fraction;
 
+pub use cell_point::cell_point_interpolate;
 pub use coupling_error::{CouplingError, CouplingResult};
 pub use exchange::{
     assemble_exchange, balanced_fluid_velocity, drag_forces, momentum_balance, smooth_exchange, ExchangeFields, MomentumBalance,
