@@ -58,6 +58,9 @@ SHIFT = [0.0]                   # --shift DX (m)
 ALIGNED = [False]               # --aligned-mesh
 TUTORIAL_CELLS = "(2 30 90)"    # the tutorial's blockMeshDict: 7.5 x 5 x 5 mm cells
 ALIGNED_CELLS = "(5 50 150)"    # 3 mm cells: one bead of the 3 mm lattice at each cell centre
+# demProperties entries of the second --physics run: DPMFoam's own discretisation of the coupling
+# (theta counted parcel-in-cell, U.air cellPoint in the tutorial's kinematicCloudProperties)
+DPMFOAM_DISCRETISATION = [("voidFractionModel", "centre"), ("interpolation", "cellPoint")]
 
 FUNCTIONS = """
 functions
@@ -286,10 +289,22 @@ def speed_and_physics(args, work):
         columns = stage_seconds(stats)
         print("demIsoFoam stages (s, sum over the run): " + ", ".join(f"{k} {v:.2f}" for k, v in columns.items()))
     if args.physics:
+        print()
+        print("== demIsoFoam as configured in cases/goldschmidt (divided void fraction, mapping-weight velocity)")
         compare_pressure_drop(dpm, dem, interval, work)
+        # The same bed discretised as DPMFoam does it: parcel-in-cell void fraction and the gas
+        # velocity at the particle by cellPoint interpolation (its cloudProperties' U.air)
+        like = prepare_demisofoam(work, interval, "-asDPMFoam")
+        for entry, value in DPMFOAM_DISCRETISATION:
+            run_quietly(["foamDictionary", "-entry", entry, "-set", value, "constant/demProperties"], like, "log.foamDictionary")
+        wall, cpu = timed([solver], like, "log.demIsoFoam", demisofoam_env(args.threads[0]))
+        print()
+        print("== demIsoFoam discretised as DPMFoam: " + ", ".join(f"{e} {v}" for e, v in DPMFOAM_DISCRETISATION)
+              + f" (wall {wall:.2f} s)")
+        compare_pressure_drop(dpm, like, interval, work, "pressure_drop_asDPMFoam.dat")
 
 
-def compare_pressure_drop(dpm, dem, interval, work):
+def compare_pressure_drop(dpm, dem, interval, work, series_name="pressure_drop.dat"):
     """RMS difference of the two dp(t) series at DPMFoam's samples, relative to its mean: raw,
     and after a 1 ms running mean of both from t = 1 ms on (DPMFoam's centre-mapped void fraction
     makes single-step spikes of +-50 % whenever a particle changes cell; the start-up of the gas
@@ -349,11 +364,11 @@ def compare_pressure_drop(dpm, dem, interval, work):
         print(f"medians of 1 ms blocks from 1 ms on ({len(blocks)} blocks): mean {mean_a:.1f} Pa (demIsoFoam "
               f"{sum(b for _, b in blocks) / len(blocks):.1f} Pa), RMS difference {rms:.1f} Pa = "
               f"{100 * rms / mean_a:.1f} % of DPMFoam's mean (goal <= 10 %)")
-    with open(os.path.join(work, "pressure_drop.dat"), "w") as f:
+    with open(os.path.join(work, series_name), "w") as f:
         f.write("# t dp_DPMFoam dp_demIsoFoam (Pa)\n")
         for t, a, b in pairs:
             f.write(f"{t:.6g} {a:.6g} {b:.6g}\n")
-    print(f"series: {os.path.join(work, 'pressure_drop.dat')}")
+    print(f"series: {os.path.join(work, series_name)}")
 
 
 def stage_seconds(path):

@@ -3,25 +3,33 @@
 Reference: momentum conservation of the coupled system (issue 4; DESIGN.md
 sections 4 and 6, model A). The drag the fluid gives the particles in a step,
 sum_i beta_i (u_f,i - v_i), must equal the integral over the mesh of the
-exchange term Ksl (U - Us) the fluid felt, to 1e-10 relative. demIsoFoam
-logs both sums and their relative mismatch each step (and stops above
-1e-10); this test reads every step of a short particleDamBreak run.
+exchange term Ksl (U - Us) - forceDensity the fluid felt, to 1e-10
+relative. demIsoFoam logs both sums and their relative mismatch each step
+(and stops above 1e-10); this test reads every step of a short
+particleDamBreak run, with the default interpolation (mappingWeights: the
+exchange is all implicit, forceDensity is zero) and with cellPoint (the
+particles see OpenFOAM's cellPoint velocity through a lagged correction
+whose reaction is forceDensity).
 """
 
 import os
 import re
 
+import pytest
+
 from conftest import CASES
 from foam_case import copy_case, set_entry
 
 MISMATCH = re.compile(r"^DEM: momentum balance: drag on particles = \(([^)]*)\) N, "
-                      r"integral Ksl \(U - Us\) dV = \(([^)]*)\) N, relative mismatch = (\S+)$",
+                      r"integral \(Ksl \(U - Us\) - forceDensity\) dV = \(([^)]*)\) N, relative mismatch = (\S+)$",
                       re.MULTILINE)
 
 
-def test_drag_on_particles_equals_minus_the_exchange_integral(foam, tmp_path):
+@pytest.mark.parametrize("interpolation", ["mappingWeights", "cellPoint"])
+def test_drag_on_particles_equals_minus_the_exchange_integral(foam, tmp_path, interpolation):
     case = copy_case(os.path.join(CASES, "particleDamBreak"), str(tmp_path / "case"))
     set_entry(os.path.join(case, "system", "controlDict"), "endTime", "0.05")
+    set_entry(os.path.join(case, "constant", "demProperties"), "interpolation", interpolation)
     foam.restore0(case)
     foam.run(case, "blockMesh")
     foam.run(case, "setFields")

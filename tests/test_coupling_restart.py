@@ -39,7 +39,8 @@ ascii with writePrecision 17 restarts exactly (17 significant digits
 identify a double); writeFormat binary does too (third variant). A case
 written with fewer digits does not. The fourth variant writes the particle
 series every 5 steps (particleWriteInterval) and the restart state only
-with the fluid's fields, and still restarts exactly.
+with the fluid's fields, and still restarts exactly. The fifth uses
+interpolation cellPoint, whose lagged velocity correction is restart state.
 """
 
 import filecmp
@@ -76,6 +77,9 @@ def _prepare(foam, case, variant, particles=True):
         # particle VTP every 5 steps, restart state only with the fluid (every 20)
         set_entry(os.path.join(case, "constant", "demProperties"), "particleWriteInterval",
                   PARTICLE_INTERVAL)
+    if variant == "cellPoint":
+        # the drag's lagged cellPoint correction is part of the state (kept in beta.bin)
+        set_entry(os.path.join(case, "constant", "demProperties"), "interpolation", "cellPoint")
     if not particles:
         os.remove(os.path.join(case, "constant", "demProperties"))
     foam.restore0(case)
@@ -122,7 +126,7 @@ def _differing_files(a, b):
     return differing, compared
 
 
-@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary", "particleWriteInterval"])
+@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary", "particleWriteInterval", "cellPoint"])
 def test_restart_equals_the_uninterrupted_run(foam, tmp_path, variant):
     whole, halves, log = _whole_and_halves(foam, tmp_path, variant)
     assert "restart file" in log, "the second half must start from the particle restart"

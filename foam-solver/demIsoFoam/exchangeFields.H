@@ -74,7 +74,7 @@ if (demParticles)
         const auto& fx = demReport.exchange_integral;
         Info<< "DEM: momentum balance: drag on particles = ("
             << fp[0] << " " << fp[1] << " " << fp[2]
-            << ") N, integral Ksl (U - Us) dV = ("
+            << ") N, integral (Ksl (U - Us) - forceDensity) dV = ("
             << fx[0] << " " << fx[1] << " " << fx[2]
             << ") N, relative mismatch = " << demReport.momentum_mismatch
             << nl;
