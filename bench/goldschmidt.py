@@ -19,7 +19,12 @@ machine may be shared, and then the wall times measure the other load too.
 dp(t) = <p>_bottom - <p>_top (area averages, Pa), is compared: DPMFoam's p is kinematic
 (p/rho, m2/s2; DPMFoam is incompressible), so it is multiplied by rho = 1.2 kg/m3; demIsoFoam's p
 is in Pa. demIsoFoam's series (adjustable time step) is interpolated linearly to DPMFoam's times
-(fixed 2e-5 s) and the RMS difference is divided by DPMFoam's mean dp (goal: <= 10 %).
+(fixed 2e-5 s) and the RMS difference is divided by DPMFoam's mean dp (goal: <= 10 %). The
+comparison is made twice: for cases/goldschmidt as it is (the divided void fraction, the gas
+velocity of the mapping weights), and for a second demIsoFoam run of the same bed discretised as
+DPMFoam discretises it (DPMFOAM_DISCRETISATION: the parcel-in-cell void fraction, the gas velocity
+at the particle interpolated cellPoint), which shows whether the two codes solve the same coupled
+equations when they make the same discretisation choices.
 
 --long [T]: demIsoFoam alone from 0 to T (default 1 s): the mean of dp over t > 0.3 s against the
 bed weight per area W / A = N rho_p (pi d^3 / 6) g / A, N counted in the positions file (goal

@@ -5,7 +5,9 @@
 # openfoam-examples package. Options:
 #   --interval T   simulated seconds from t = 0 (default 0.01; with --physics 0.05)
 #   --physics      also the pressure drop over the bed, RMS difference relative to DPMFoam's
-#                  mean (goal 10 %); over 0.05 s DPMFoam takes ~22 min here
+#                  mean (goal 10 %), for the case as it is and for a second demIsoFoam run
+#                  discretised as DPMFoam (centre void fraction, cellPoint gas velocity);
+#                  over 0.05 s DPMFoam takes ~22 min here
 #   --aligned-mesh both on 5 x 50 x 150 cells of 3 mm, one lattice bead per cell (a diagnostic:
 #                  there DPMFoam's parcel-in-cell void fraction equals the volume mapping's)
 #   --shift DX     move every particle of both codes by DX m in x (1e-6 decides the ties of the
