@@ -158,4 +158,10 @@ def test_point_location_and_smoothing_agree_with_openfoam(foam_tools, tmp_path):
     assert float(figures["smoothing_max_difference"]) <= SMOOTHING_TOLERANCE
     assert float(figures["smoothing_conservation_error"]) <= CONSERVATION_TOLERANCE
 
+    # cellPoint interpolation against OpenFOAM's interpolationCellPoint at every located point;
+    # the field is far enough from constant within a cell that a wrong tet or weight would show.
+    assert int(figures["cellPoint_points"]) > 0.85 * N_POINTS
+    assert float(figures["cellPoint_max_difference"]) <= 1e-12
+    assert float(figures["cellPoint_vs_cell_value"]) > 1e-3
+
     assert figures["result"] == "pass" and result.returncode == 0, result.stdout + result.stderr[-3000:]

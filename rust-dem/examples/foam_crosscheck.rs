@@ -16,6 +16,9 @@
 //! - smoothing with rust-dem's own face weights (`SmoothingOperator::new`, the scheme named by
 //!   the case's laplacianSchemes) against OpenFOAM's solution: max |xi_rust - xi_foam| over
 //!   max |xi_foam| must be <= 1e-8; the integral sum(V xi) must equal sum(V xi0) to 1e-12 relative.
+//! - `cell_point_interpolate` (demProperties `interpolation cellPoint`) against OpenFOAM's
+//!   `interpolationCellPoint` of a smooth non-linear field at the located points, from the same
+//!   cell and point values: max component difference over the largest value <= 1e-12.
 //!
 //! Exit status: 0 within tolerance, 1 beyond it (the `result` line says which), 2 bad input.
 
@@ -24,7 +27,9 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use nalgebra::Vector3;
-use rust_dem::coupling::{face_weights, CellLocator, FaceWeightScheme, FoamMesh, MeshArrays, PatchInfo, SmoothingOperator};
+use rust_dem::coupling::{
+    cell_point_interpolate, face_weights, CellLocator, FaceWeightScheme, FoamMesh, MeshArrays, PatchInfo, SmoothingOperator,
+};
 
 /// Points closer than this to a face (m) may be given to either neighbour (issue 4).
 const FACE_DISTANCE: f64 = 1e-9;
@@ -32,6 +37,9 @@ const FACE_DISTANCE: f64 = 1e-9;
 const SMOOTHING_TOLERANCE: f64 = 1e-8;
 /// Conservation of sum(V xi) by the smoothing, relative (issue 4).
 const CONSERVATION_TOLERANCE: f64 = 1e-12;
+/// cellPoint values against OpenFOAM's, relative to the largest value: round-off of the
+/// barycentric coordinates.
+const CELL_POINT_TOLERANCE: f64 = 1e-12;
 /// How far the hint of the walk test lies from the point (m): about half the 0.025 m cells at the
 /// test case's sphere, several cells of the finest level elsewhere.
 const HINT_OFFSET: Vector3<f64> = Vector3::new(0.011, -0.007, 0.005);
@@ -336,7 +344,29 @@ fn run(path: &Path) -> Result<bool, String> {
     let weight_difference = foam_weights.iter().zip(&ours).map(|(theirs, ours)| ((theirs - ours) / theirs).abs()).fold(0.0, f64::max);
     figures.add("face_weight_max_relative_difference", format!("{weight_difference:.3e}"));
 
+    // cellPoint interpolation with OpenFOAM's cell and point values, at OpenFOAM's cells.
+    let cell_values: Vec<Vector3<f64>> = dump.numbers::<f64>("cellPointCellValues", 3)?.chunks_exact(3).map(|v| Vector3::new(v[0], v[1], v[2])).collect();
+    let point_values: Vec<Vector3<f64>> = dump.numbers::<f64>("cellPointPointValues", 3)?.chunks_exact(3).map(|v| Vector3::new(v[0], v[1], v[2])).collect();
+    let rows: Vec<f64> = dump.numbers("cellPoint", 7)?;
+    let positions: Vec<Vector3<f64>> = rows.chunks_exact(7).map(|r| Vector3::new(r[0], r[1], r[2])).collect();
+    let cells: Vec<Option<usize>> = rows.chunks_exact(7).map(|r| Some(r[3] as usize)).collect();
+    let foam_values: Vec<Vector3<f64>> = rows.chunks_exact(7).map(|r| Vector3::new(r[4], r[5], r[6])).collect();
+    if cells.iter().flatten().any(|&cell| cell >= mesh.n_cells()) {
+        return Err(format!("{}: section cellPoint: a cell label beyond the mesh's {} cells", dump.file, mesh.n_cells()));
+    }
+    let ours = cell_point_interpolate(&mesh, &base_points, &cells, &positions, &cell_values, &point_values, Vector3::zeros()).map_err(|error| error.to_string())?;
+    let value_scale = max_abs(foam_values.iter().map(|v| v.amax()));
+    let cell_point_difference = max_abs(ours.iter().zip(&foam_values).map(|(a, b)| (a - b).amax())) / value_scale.max(f64::MIN_POSITIVE);
+    // How far cellPoint is from the plain cell value here (what the comparison can resolve).
+    let from_cell_value = max_abs(cells.iter().zip(&foam_values).map(|(cell, b)| (cell_values[cell.unwrap_or(0)] - b).amax())) / value_scale.max(f64::MIN_POSITIVE);
+    figures.add("cellPoint_points", positions.len());
+    figures.add("cellPoint_max_difference", format!("{cell_point_difference:.3e}"));
+    figures.add("cellPoint_vs_cell_value", format!("{from_cell_value:.3e}"));
+
     let mut failed = Vec::new();
+    if !(cell_point_difference <= CELL_POINT_TOLERANCE) {
+        failed.push(format!("cellPoint difference {cell_point_difference:.3e} > {CELL_POINT_TOLERANCE:e}"));
+    }
     if mismatches > 0 {
         failed.push(format!("{mismatches} findCell mismatches"));
     }

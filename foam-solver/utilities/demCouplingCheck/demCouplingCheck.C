@@ -31,7 +31,12 @@ Description
       cells, uniform in [0, 0.6) elsewhere: a sharp, particle-like field).
       The laplacian scheme is the case's laplacianSchemes entry
       laplacian(lambda2,xi) (or its default), the linear solver the case's
-      solvers { xi { ... } } in system/fvSolution.
+      solvers { xi { ... } } in system/fvSolution;
+    - cellPoint interpolation (demProperties `interpolation cellPoint`):
+      interpolationCellPoint<vector> of a smooth non-linear vector field
+      (calculated patches holding the field's face-centre values) at the
+      located points, with the field's cell values and its
+      volPointInterpolation point values (what demIsoFoam hands to Rust).
 
     Alongside it writes the mesh as the demIsoFoam bridge passes it (points,
     faces, owner, neighbour, cell centres and volumes, face areas and
@@ -75,6 +80,8 @@ Usage
 #include "Random.H"
 #include "OFstream.H"
 #include "zeroGradientFvPatchFields.H"
+#include "interpolationCellPoint.H"
+#include "volPointInterpolation.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -234,6 +241,10 @@ int main(int argc, char *argv[])
 
     Random rnd(seed);
 
+    // The points inside the mesh and their cells, for cellPoint below
+    DynamicList<point> located;
+    DynamicList<label> locatedCells;
+
     // Point location
     {
         meshSearch search(mesh);
@@ -253,10 +264,71 @@ int main(int argc, char *argv[])
             {
                 ++nOutside;
             }
+            else
+            {
+                located.append(p);
+                locatedCells.append(celli);
+            }
             writeVector(dump, p);
             dump<< ' ' << celli << nl;
         }
         Info<< "    outside the mesh: " << nOutside << nl << endl;
+    }
+
+    // cellPoint interpolation of a smooth non-linear field, so that the
+    // result depends on the decomposition and the point values
+    {
+        const boundBox& bb = mesh.bounds();
+        const auto field = [&bb](const point& x)
+        {
+            const vector s(cmptDivide(x - bb.min(), bb.span()));
+            return vector
+            (
+                Foam::sin(3*s.x()) + s.y()*s.z(),
+                Foam::cos(2*s.y()) - sqr(s.z()),
+                s.x()*s.y() + Foam::exp(s.z())
+            );
+        };
+        volVectorField Uc
+        (
+            IOobject
+            (
+                "Uc",
+                runTime.timeName(),
+                mesh,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE
+            ),
+            mesh,
+            dimensionedVector(dimVelocity, Zero)
+        );
+        forAll(Uc, celli)
+        {
+            Uc[celli] = field(mesh.C()[celli]);
+        }
+        forAll(Uc.boundaryField(), patchi)
+        {
+            fvPatchVectorField& pf = Uc.boundaryFieldRef()[patchi];
+            forAll(pf, facei)
+            {
+                pf[facei] = field(pf.patch().Cf()[facei]);
+            }
+        }
+        const pointVectorField Up(volPointInterpolation::New(mesh).interpolate(Uc));
+        const interpolationCellPoint<vector> interpolator(Uc);
+
+        writeVectors(dump, "cellPointCellValues", Uc.primitiveField());
+        writeVectors(dump, "cellPointPointValues", Up.primitiveField());
+        writeHeader(dump, "cellPoint", located.size());
+        forAll(located, i)
+        {
+            writeVector(dump, located[i]);
+            dump<< ' ' << locatedCells[i] << ' ';
+            writeVector(dump, interpolator.interpolate(located[i], locatedCells[i]));
+            dump<< nl;
+        }
+        Info<< "interpolationCellPoint at " << located.size() << " points"
+            << nl << endl;
     }
 
     // Smoothing: xi - lambda^2 laplacian(xi) = xi0, zero gradient at walls
