@@ -64,6 +64,11 @@ pub struct NeighbourList {
     /// files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history and the ids.
     #[serde(skip)]
     pub reach_flags: Vec<u8>,
+    /// The owner (row) of each pair, so that a pass over the pairs needs no row loop: the
+    /// pair pass tests four pairs at a time whatever rows they belong to. Not stored in
+    /// restart files: rebuilt from `offsets` with the reach flags.
+    #[serde(skip)]
+    pub pair_owner: Vec<u32>,
     #[serde(skip)]
     scratch: Scratch,
 }
@@ -102,6 +107,15 @@ pub fn reach_flags_from_history(
             let higher = id[i] > id[partner[k] as usize];
             flags.push(history as u8 * REACH_FLAG_HISTORY | higher as u8 * REACH_FLAG_HIGHER_ID_OWNER);
         }
+    }
+}
+
+/// The row of each pair of the CSR list `offsets` into `owners` (one entry per pair).
+pub fn owners_from_offsets(offsets: &[u32], owners: &mut Vec<u32>) {
+    owners.clear();
+    owners.reserve_exact(offsets.last().map_or(0, |&n| n as usize));
+    for (i, row) in offsets.windows(2).enumerate() {
+        owners.extend(std::iter::repeat_n(i as u32, (row[1] - row[0]) as usize));
     }
 }
 
@@ -150,9 +164,13 @@ impl NeighbourList {
 
     /// Rebuilds `reach_flags` from the history and the stable ids `id` (after a restart load)
     /// unless it already has one entry per pair.
+    /// Also rebuilds `pair_owner` when it is not one entry per pair.
     pub fn refresh_reach_flags(&mut self, id: &[u64]) {
         if self.reach_flags.len() != self.partner.len() {
             reach_flags_from_history(&self.offsets, &self.partner, id, &self.tangential, &self.rolling, &mut self.reach_flags);
+        }
+        if self.pair_owner.len() != self.partner.len() {
+            owners_from_offsets(&self.offsets, &mut self.pair_owner);
         }
     }
 
@@ -304,6 +322,10 @@ impl NeighbourList {
         if self.reach_flags.capacity() > slack(self.reach_flags.len()) {
             self.reach_flags.shrink_to_fit();
         }
+        owners_from_offsets(&self.offsets, &mut self.pair_owner);
+        if self.pair_owner.capacity() > slack(self.pair_owner.len()) {
+            self.pair_owner.shrink_to_fit();
+        }
 
         // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
         self.chunk_start.clear();
@@ -343,6 +365,7 @@ impl NeighbourList {
             + bytes(&self.tangential)
             + bytes(&self.rolling)
             + bytes(&self.reach_flags)
+            + bytes(&self.pair_owner)
             + bytes(&self.chunk_start)
             + bytes(&self.reference)
             + bytes(&self.scratch.cell_start)

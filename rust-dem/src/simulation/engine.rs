@@ -697,6 +697,7 @@ impl Simulation {
             particles,
             offsets: &neighbours.offsets,
             partner: &neighbours.partner,
+            owner: &neighbours.pair_owner,
             model: &self.model,
             table: &self.table,
             dt: self.dt,

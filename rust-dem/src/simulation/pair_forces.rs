@@ -87,6 +87,9 @@ pub struct PairPass<'a> {
     pub offsets: &'a [u32],
     /// Partner indices of the half list.
     pub partner: &'a [u32],
+    /// Owner (row) of each pair of the half list
+    /// ([`crate::neighbour::NeighbourList::pair_owner`]).
+    pub owner: &'a [u32],
     /// Contact law.
     pub model: &'a ContactModel,
     /// Material pair table.

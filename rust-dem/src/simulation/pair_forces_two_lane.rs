@@ -14,350 +14,309 @@
 
 #![cfg(target_arch = "x86_64")]
 
-use std::arch::x86_64::*;
-use std::ops::{Add, Div, Mul, Neg, Sub};
-
 use nalgebra::Vector3;
 
 use super::pair_forces::{OverlapRecord, PairPass};
+use super::simd_lanes::{Lanes, F2, F4, V3};
 use crate::contact::normal_hertz::SQRT_FIVE_SIXTHS;
 use crate::contact::PairProps;
 use crate::neighbour::{REACH_FLAG_HIGHER_ID_OWNER, REACH_FLAG_HISTORY};
 
-/// Two f64 lanes.
+/// The material-pair properties of the lanes.
 #[derive(Clone, Copy)]
-struct F2(__m128d);
-
-impl F2 {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        // SAFETY (all intrinsics in this file): SSE2 is part of the x86-64 baseline.
-        unsafe { F2(_mm_set1_pd(x)) }
-    }
-    #[inline(always)]
-    fn new(lane0: f64, lane1: f64) -> Self {
-        unsafe { F2(_mm_set_pd(lane1, lane0)) }
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        unsafe { F2(_mm_sqrt_pd(self.0)) }
-    }
-    /// `f64::max(self, 0.0)` per lane (0 for NaN, as `maxsd` with a zero second operand).
-    #[inline(always)]
-    fn max_zero(self) -> Self {
-        unsafe { F2(_mm_max_pd(self.0, _mm_setzero_pd())) }
-    }
-    #[inline(always)]
-    fn gt(self, other: Self) -> Mask {
-        unsafe { Mask(_mm_cmpgt_pd(self.0, other.0)) }
-    }
-    #[inline(always)]
-    fn le(self, other: Self) -> Mask {
-        unsafe { Mask(_mm_cmple_pd(self.0, other.0)) }
-    }
-    #[inline(always)]
-    fn lanes(self) -> [f64; 2] {
-        let mut out = [0.0; 2];
-        unsafe { _mm_storeu_pd(out.as_mut_ptr(), self.0) };
-        out
-    }
+struct LaneProps<F> {
+    youngs: F,
+    shear: F,
+    beta: F,
+    friction: F,
+    damping_scale: F,
 }
 
-impl Add for F2 {
-    type Output = F2;
+impl<F> LaneProps<F> {
     #[inline(always)]
-    fn add(self, o: F2) -> F2 {
-        unsafe { F2(_mm_add_pd(self.0, o.0)) }
-    }
-}
-impl Sub for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn sub(self, o: F2) -> F2 {
-        unsafe { F2(_mm_sub_pd(self.0, o.0)) }
-    }
-}
-impl Mul for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn mul(self, o: F2) -> F2 {
-        unsafe { F2(_mm_mul_pd(self.0, o.0)) }
-    }
-}
-impl Div for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn div(self, o: F2) -> F2 {
-        unsafe { F2(_mm_div_pd(self.0, o.0)) }
-    }
-}
-impl Neg for F2 {
-    type Output = F2;
-    /// Flips the sign bit, as scalar negation does.
-    #[inline(always)]
-    fn neg(self) -> F2 {
-        unsafe { F2(_mm_xor_pd(self.0, _mm_set1_pd(-0.0))) }
-    }
-}
-
-/// Per-lane condition (all bits set = true).
-#[derive(Clone, Copy)]
-struct Mask(__m128d);
-
-impl Mask {
-    /// `if self { a } else { b }` per lane.
-    #[inline(always)]
-    fn select(self, a: F2, b: F2) -> F2 {
-        unsafe { F2(_mm_or_pd(_mm_and_pd(self.0, a.0), _mm_andnot_pd(self.0, b.0))) }
-    }
-    /// True if some lane is true.
-    #[inline(always)]
-    fn any(self) -> bool {
-        unsafe { _mm_movemask_pd(self.0) != 0 }
-    }
-    /// True if both lanes are true.
-    #[inline(always)]
-    fn all(self) -> bool {
-        unsafe { _mm_movemask_pd(self.0) == 3 }
-    }
-    #[inline(always)]
-    fn select3(self, a: V2, b: V2) -> V2 {
-        V2 { x: self.select(a.x, b.x), y: self.select(a.y, b.y), z: self.select(a.z, b.z) }
-    }
-}
-
-/// Two 3-vectors, one per lane, by component.
-#[derive(Clone, Copy)]
-struct V2 {
-    x: F2,
-    y: F2,
-    z: F2,
-}
-
-impl V2 {
-    #[inline(always)]
-    fn load(a: &Vector3<f64>, b: &Vector3<f64>) -> Self {
-        unsafe {
-            let xy_a = _mm_loadu_pd(a.as_ptr());
-            let xy_b = _mm_loadu_pd(b.as_ptr());
-            V2 {
-                x: F2(_mm_unpacklo_pd(xy_a, xy_b)),
-                y: F2(_mm_unpackhi_pd(xy_a, xy_b)),
-                z: F2(_mm_loadh_pd(_mm_load_sd(&a.z), &b.z)),
-            }
-        }
-    }
-    #[inline(always)]
-    fn zero() -> Self {
-        let z = F2::splat(0.0);
-        V2 { x: z, y: z, z }
-    }
-    #[inline(always)]
-    fn lane(self, k: usize) -> Vector3<f64> {
-        Vector3::new(self.x.lanes()[k], self.y.lanes()[k], self.z.lanes()[k])
-    }
-    #[inline(always)]
-    fn add(self, o: V2) -> V2 {
-        V2 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
-    }
-    #[inline(always)]
-    fn sub(self, o: V2) -> V2 {
-        V2 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
-    }
-    #[inline(always)]
-    fn scale(self, s: F2) -> V2 {
-        V2 { x: self.x * s, y: self.y * s, z: self.z * s }
-    }
-    #[inline(always)]
-    fn div(self, s: F2) -> V2 {
-        V2 { x: self.x / s, y: self.y / s, z: self.z / s }
-    }
-    #[inline(always)]
-    fn neg(self) -> V2 {
-        V2 { x: -self.x, y: -self.y, z: -self.z }
-    }
-    /// nalgebra's 3-vector dot product: (a.x b.x + a.y b.y) + a.z b.z.
-    #[inline(always)]
-    fn dot(self, o: V2) -> F2 {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    /// nalgebra's `norm_squared` (the first term added to zero changes no bit of a square).
-    #[inline(always)]
-    fn norm_squared(self) -> F2 {
-        self.dot(self)
-    }
-    /// nalgebra's cross product.
-    #[inline(always)]
-    fn cross(self, b: V2) -> V2 {
-        V2 {
-            x: self.y * b.z - self.z * b.y,
-            y: self.z * b.x - self.x * b.z,
-            z: self.x * b.y - self.y * b.x,
-        }
-    }
-}
-
-/// The material-pair properties of the two lanes.
-#[derive(Clone, Copy)]
-struct LaneProps {
-    youngs: F2,
-    shear: F2,
-    beta: F2,
-    friction: F2,
-    damping_scale: F2,
-}
-
-impl LaneProps {
-    #[inline(always)]
-    fn pair(a: &PairProps, b: &PairProps) -> Self {
+    fn of<const N: usize>(p: [&PairProps; N]) -> Self
+    where
+        F: Lanes<N>,
+    {
         LaneProps {
-            youngs: F2::new(a.effective_youngs_modulus, b.effective_youngs_modulus),
-            shear: F2::new(a.effective_shear_modulus, b.effective_shear_modulus),
-            beta: F2::new(a.damping_factor, b.damping_factor),
-            friction: F2::new(a.friction, b.friction),
-            damping_scale: F2::new(a.tangential_damping_scale, b.tangential_damping_scale),
+            youngs: F::from_array(p.map(|p| p.effective_youngs_modulus)),
+            shear: F::from_array(p.map(|p| p.effective_shear_modulus)),
+            beta: F::from_array(p.map(|p| p.damping_factor)),
+            friction: F::from_array(p.map(|p| p.friction)),
+            damping_scale: F::from_array(p.map(|p| p.tangential_damping_scale)),
         }
     }
 
     #[inline(always)]
-    fn splat(p: &PairProps) -> Self {
-        Self::pair(p, p)
+    fn splat<const N: usize>(p: &PairProps) -> Self
+    where
+        F: Lanes<N>,
+    {
+        Self::of([p; N])
     }
 }
 
-/// The filter pass of [`PairPass::two_lane_with`]: writes the pairs of the rows `offsets`
-/// (the owners `owners`, whose pairs are `partner`, with history `tangential`) whose centre
-/// distance is below the contact reach to the front of `queue` (in list order) and returns how
-/// many there are; the others lose their history. A function of its own so that its loop has
-/// the registers to itself. `uniform_reach`: the contact reach of every pair (m) when all
-/// particles are equal (the same value `ri + rj` gives, so the same test).
+/// The filter pass of [`PairPass::lanes_with`] over the pairs `owner` / `partner` (with history
+/// `tangential` and reach flags `reach_flags`, all of the same length): writes the indices (into
+/// these slices) of the pairs whose centre distance is below the contact reach to the front of
+/// `queue`, in list order, and returns how many there are; the others lose their history.
+/// [`LaneWidth::Four`] tests four pairs at a time (AVX2; it panics without), whatever rows they
+/// belong to, [`LaneWidth::Two`] one at a time; both give the same queue, flags and history. A
+/// function of its own so that its loop has the registers to itself. `uniform_reach`: the
+/// contact reach of every pair (m) when all particles are equal (the same value `ri + rj`
+/// gives, so the same test).
 ///
 /// # Panics
-/// If a partner or owner does not index `position` (from `base`) and `radius`, or `queue` is
-/// shorter than the number of pairs.
+/// If an owner is not in `owners`, which must lie within `position` (from `base`), a partner
+/// does not index `position` (from `base`) and `radius`, the slices
+/// differ in length, or `queue` is not at least 4 longer than them.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn queue_within_reach(
-    offsets: &[u32],
+    width: LaneWidth,
+    owners: std::ops::Range<usize>,
+    owner: &[u32],
     partner: &[u32],
     radius: &[f64],
-    owners: std::ops::Range<usize>,
     base: usize,
     position: &[Vector3<f64>],
     tangential: &mut [Vector3<f64>],
     reach_flags: &mut [u8],
-    queue: &mut [Queued],
+    queue: &mut [u32],
     uniform_reach: Option<f64>,
 ) -> usize {
-    /// The same loop compiled for AVX2 (three-operand forms save register copies).
-    #[target_feature(enable = "avx2")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn avx2<const UNIFORM: bool>(
-        offsets: &[u32],
-        partner: &[u32],
-        radius: &[f64],
-        owners: std::ops::Range<usize>,
-        base: usize,
-        position: &[Vector3<f64>],
-        tangential: &mut [Vector3<f64>],
-        reach_flags: &mut [u8],
-        queue: &mut [Queued],
-        reach: f64,
-    ) -> usize {
-        filter_body::<UNIFORM>(offsets, partner, radius, owners, base, position, tangential, reach_flags, queue, reach)
-    }
-    let (uniform, reach) = (uniform_reach.is_some(), uniform_reach.unwrap_or(0.0));
-    let args = (offsets, partner, radius, owners, base, position);
-    if std::arch::is_x86_feature_detected!("avx2") {
-        let (o, p, r, w, b, x) = args;
-        // SAFETY: the processor supports AVX2 (checked just above).
-        unsafe {
-            return if uniform {
-                avx2::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
-            } else {
-                avx2::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
-            };
+    let pairs = FilterPairs { owners, owner, partner, radius, base, position, uniform_reach: uniform_reach.unwrap_or(0.0) };
+    let out = FilterOutput { tangential, reach_flags, queue };
+    let uniform = uniform_reach.is_some();
+    let avx2 = std::arch::is_x86_feature_detected!("avx2");
+    match width {
+        LaneWidth::Four => {
+            assert!(avx2, "four lanes need AVX2");
+            // SAFETY: the processor supports AVX2 (checked just above).
+            unsafe {
+                if uniform {
+                    filter_four::<true>(&pairs, out)
+                } else {
+                    filter_four::<false>(&pairs, out)
+                }
+            }
         }
-    }
-    let (o, p, r, w, b, x) = args;
-    if uniform {
-        filter_body::<true>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
-    } else {
-        filter_body::<false>(o, p, r, w, b, x, tangential, reach_flags, queue, reach)
+        // SAFETY: the processor supports AVX2 (checked just above).
+        LaneWidth::Two if avx2 => unsafe {
+            if uniform {
+                filter_one_avx2::<true>(&pairs, out)
+            } else {
+                filter_one_avx2::<false>(&pairs, out)
+            }
+        },
+        LaneWidth::Two => {
+            if uniform {
+                filter_one::<true>(&pairs, out)
+            } else {
+                filter_one::<false>(&pairs, out)
+            }
+        }
     }
 }
 
-/// The loop of [`queue_within_reach`]; with `UNIFORM`, every pair's reach is `uniform_reach`.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn filter_body<const UNIFORM: bool>(
-    offsets: &[u32],
-    partner: &[u32],
-    radius: &[f64],
+/// The inputs of [`queue_within_reach`].
+struct FilterPairs<'a> {
     owners: std::ops::Range<usize>,
+    owner: &'a [u32],
+    partner: &'a [u32],
+    radius: &'a [f64],
     base: usize,
-    position: &[Vector3<f64>],
-    tangential: &mut [Vector3<f64>],
-    reach_flags: &mut [u8],
-    queue: &mut [Queued],
+    position: &'a [Vector3<f64>],
+    /// Meaningful only for the `UNIFORM` loops.
     uniform_reach: f64,
-) -> usize {
-    let reach_squared = uniform_reach * uniform_reach;
-    // What makes the unchecked reads below sound: every owner and partner indexes `position`
-    // from `base` and `radius` (one vectorised pass over the partners).
-    let span = position.len();
-    let (lowest, highest) = partner.iter().fold((u32::MAX, 0u32), |(lo, hi), &j| (lo.min(j), hi.max(j)));
-    assert!(
-        offsets.len() == owners.len() + 1
-            && owners.start >= base
-            && owners.end <= base + span
-            && radius.len() >= base + span
-            && tangential.len() == partner.len()
-            && reach_flags.len() == partner.len()
-            && queue.len() >= partner.len()
-            && partner.len() < 1 << 31
-            && (partner.is_empty() || (lowest as usize >= base && (highest as usize) < base + span)),
-        "pair pass: inconsistent neighbour list"
-    );
-    let first_pair = offsets[0] as usize;
-    let mut queued = 0usize;
-    for (row, i) in owners.enumerate() {
-        // SAFETY: see the assertion above.
-        let (xi, ri) = unsafe { (*position.get_unchecked(i - base), *radius.get_unchecked(i)) };
-        let row = offsets[row] as usize - first_pair..offsets[row + 1] as usize - first_pair;
-        let history_start = row.start;
-        let history_row = &mut tangential[row.clone()];
-        for (k, (&j, flag)) in partner[row.clone()].iter().zip(reach_flags[row].iter_mut()).enumerate() {
-            let j = j as usize;
-            // SAFETY: see the assertion above.
-            let xj = unsafe { position.get_unchecked(j - base) };
-            let d = xi - xj;
-            let limit = if UNIFORM {
-                reach_squared
-            } else {
-                // SAFETY: see the assertion above.
-                let reach = ri + unsafe { *radius.get_unchecked(j) };
-                reach * reach
-            };
-            // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
-            let within = opaque((d.norm_squared() < limit) as u64);
-            let old = *flag;
-            let higher = old & REACH_FLAG_HIGHER_ID_OWNER;
-            queue[queued] = Queued { owner: i as u32, partner: j as u32, history: (history_start + k) as u32 | u32::from(higher) << 30 };
-            queued += within as usize;
-            // Not within reach: the contact (if any) has ended, its history is forgotten.
-            // `within` itself is unpredictable (in a bed at rest most pairs touch only within
-            // rounding), so it must not steer a branch; the one branch left is taken only by a
-            // pair that has just left reach, which is rare. The history of a pair is read only
-            // here and in the kernel (for pairs within reach), so a pair out of reach costs a
-            // byte of traffic, not 24.
-            if u64::from(old & REACH_FLAG_HISTORY) > within {
-                history_row[k] = Vector3::zeros();
-            }
-            *flag = higher | within as u8 * REACH_FLAG_HISTORY;
+}
+
+/// What [`queue_within_reach`] writes.
+struct FilterOutput<'a> {
+    tangential: &'a mut [Vector3<f64>],
+    reach_flags: &'a mut [u8],
+    queue: &'a mut [u32],
+}
+
+impl FilterPairs<'_> {
+    /// The checks that make the unchecked reads of the filter loops sound (see the panics of
+    /// [`queue_within_reach`]). Inlined into each loop's function, so it is compiled for AVX2
+    /// where the loop is: the unsigned minimum and maximum that make it one vectorised pass
+    /// over the pairs are not in SSE2.
+    #[inline(always)]
+    fn check(&self, out: &FilterOutput) {
+        let (span, base) = (self.position.len(), self.base);
+        let bounds = |values: &[u32]| values.iter().fold((u32::MAX, 0u32), |(lo, hi), &j| (lo.min(j), hi.max(j)));
+        let (owner_lowest, owner_highest) = bounds(self.owner);
+        let (partner_lowest, partner_highest) = bounds(self.partner);
+        let pairs = self.partner.len();
+        assert!(
+            self.owner.len() == pairs
+                && out.tangential.len() == pairs
+                && out.reach_flags.len() == pairs
+                && out.queue.len() >= pairs + 4
+                && pairs < 1 << 31
+                && self.radius.len() >= base + span
+                && self.owners.start >= base
+                && self.owners.end <= base + span
+                && (pairs == 0
+                    || (self.owners.contains(&(owner_lowest as usize))
+                        && self.owners.contains(&(owner_highest as usize))
+                        && partner_lowest as usize >= base
+                        && (partner_highest as usize) < base + span)),
+            "pair pass: inconsistent neighbour list"
+        );
+    }
+}
+
+/// [`filter_one`] compiled for AVX2 (three-operand forms save register copies).
+///
+/// # Safety
+/// The processor must support AVX2.
+#[target_feature(enable = "avx2")]
+unsafe fn filter_one_avx2<const UNIFORM: bool>(pairs: &FilterPairs, out: FilterOutput) -> usize {
+    filter_one::<UNIFORM>(pairs, out)
+}
+
+/// The filter one pair at a time. With `UNIFORM`, every pair's reach is `uniform_reach`.
+#[inline(always)]
+fn filter_one<const UNIFORM: bool>(pairs: &FilterPairs, out: FilterOutput) -> usize {
+    pairs.check(&out);
+    // SAFETY: checked just above.
+    unsafe { filter_one_from::<UNIFORM>(pairs, out, 0, 0) }
+}
+
+/// The filter one pair at a time from pair `first`, appending to the queue from `queued`;
+/// returns the new queue length.
+///
+/// # Safety
+/// [`FilterPairs::check`] passes and `first` is at most the number of pairs.
+#[inline(always)]
+unsafe fn filter_one_from<const UNIFORM: bool>(p: &FilterPairs, out: FilterOutput, first: usize, mut queued: usize) -> usize {
+    let FilterOutput { tangential, reach_flags, queue } = out;
+    let (position, radius, base) = (p.position, p.radius, p.base);
+    let reach_squared = p.uniform_reach * p.uniform_reach;
+    for k in first..p.partner.len() {
+        let (i, j) = (*p.owner.get_unchecked(k) as usize, *p.partner.get_unchecked(k) as usize);
+        let d = position.get_unchecked(i - base) - position.get_unchecked(j - base);
+        let limit = if UNIFORM {
+            reach_squared
+        } else {
+            let reach = *radius.get_unchecked(i) + *radius.get_unchecked(j);
+            reach * reach
+        };
+        // 1 or 0, hidden from the optimiser, which would otherwise branch on it.
+        let within = opaque((d.norm_squared() < limit) as u64);
+        *queue.get_unchecked_mut(queued) = k as u32;
+        queued += within as usize;
+        let flag = reach_flags.get_unchecked_mut(k);
+        let old = *flag;
+        // Not within reach: the contact (if any) has ended, its history is forgotten.
+        // `within` itself is unpredictable (in a bed at rest most pairs touch only within
+        // rounding), so it must not steer a branch; the one branch left is taken only by a
+        // pair that has just left reach, which is rare. The history of a pair is read only
+        // here and in the kernel (for pairs within reach), so a pair out of reach costs a
+        // byte of traffic, not 24.
+        if u64::from(old & REACH_FLAG_HISTORY) > within {
+            *tangential.get_unchecked_mut(k) = Vector3::zeros();
         }
+        *flag = (old & REACH_FLAG_HIGHER_ID_OWNER) | within as u8 * REACH_FLAG_HISTORY;
     }
     queued
+}
+
+/// For each 4-bit lane mask, the byte shuffle that packs the 32-bit entries of the set lanes
+/// to the front (in lane order).
+const PACK_LANES: [[u8; 16]; 16] = {
+    let mut table = [[0x80u8; 16]; 16];
+    let mut mask = 0;
+    while mask < 16 {
+        let mut out = 0;
+        let mut lane = 0;
+        while lane < 4 {
+            if mask >> lane & 1 == 1 {
+                let mut byte = 0;
+                while byte < 4 {
+                    table[mask][4 * out + byte] = (4 * lane + byte) as u8;
+                    byte += 1;
+                }
+                out += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
+/// For each 4-bit lane mask, [`REACH_FLAG_HISTORY`] in the bytes of the set lanes.
+const HISTORY_BYTES: [u32; 16] = {
+    let mut table = [0u32; 16];
+    let mut mask = 0;
+    while mask < 16 {
+        let mut lane = 0;
+        while lane < 4 {
+            if mask >> lane & 1 == 1 {
+                table[mask] |= (REACH_FLAG_HISTORY as u32) << (8 * lane);
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
+/// The filter four pairs at a time: the same distance test as [`filter_one`] in four lanes,
+/// the four reach flags updated as one word, and the indices of the pairs within reach packed
+/// to the queue with one shuffle (no per-pair store or branch). The last `pairs % 4` go
+/// through [`filter_one_from`].
+///
+/// # Safety
+/// The processor must support AVX2; the checks of [`queue_within_reach`] hold.
+#[target_feature(enable = "avx2")]
+unsafe fn filter_four<const UNIFORM: bool>(p: &FilterPairs, out: FilterOutput) -> usize {
+    use std::arch::x86_64::*;
+    p.check(&out);
+    let (owner, partner, radius, base) = (p.owner, p.partner, p.radius, p.base);
+    let pairs = partner.len();
+    let reach_squared = F4::splat(p.uniform_reach * p.uniform_reach);
+    let x = p.position.as_ptr();
+    let mut queued = 0usize;
+    let groups = pairs / 4;
+    for g in 0..groups {
+        let k = 4 * g;
+        let i: [usize; 4] = std::array::from_fn(|l| *owner.get_unchecked(k + l) as usize);
+        let j: [usize; 4] = std::array::from_fn(|l| *partner.get_unchecked(k + l) as usize);
+        let d = V3::<F4>::load(i.map(|i| x.add(i - base))).sub(V3::load(j.map(|j| x.add(j - base))));
+        let limit = if UNIFORM {
+            reach_squared
+        } else {
+            let r = |i: [usize; 4]| F4::from_array(i.map(|i| *radius.get_unchecked(i)));
+            let reach = r(i) + r(j);
+            reach * reach
+        };
+        let mask = d.norm_squared().lt(limit).bits() as usize;
+        let flags = out.reach_flags.as_mut_ptr().add(k) as *mut u32;
+        let old = u32::from_le(flags.read_unaligned());
+        let within = HISTORY_BYTES[mask];
+        let history = u32::from_ne_bytes([REACH_FLAG_HISTORY; 4]);
+        flags.write_unaligned(((old & !history) | within).to_le());
+        // A pair that has just left reach (rare): its history is forgotten.
+        let lost = old & history & !within;
+        if lost != 0 {
+            for l in 0..4 {
+                if lost >> (8 * l) & 0xff != 0 {
+                    *out.tangential.get_unchecked_mut(k + l) = Vector3::zeros();
+                }
+            }
+        }
+        let indices = _mm_add_epi32(_mm_set1_epi32(k as i32), _mm_setr_epi32(0, 1, 2, 3));
+        let packed = _mm_shuffle_epi8(indices, _mm_loadu_si128(PACK_LANES[mask].as_ptr() as *const __m128i));
+        // Room: `queued <= k` and the queue is 4 longer than the pairs.
+        _mm_storeu_si128(out.queue.as_mut_ptr().add(queued) as *mut __m128i, packed);
+        queued += mask.count_ones() as usize;
+    }
+    filter_one_from::<UNIFORM>(p, out, groups * 4, queued)
 }
 
 /// `x`, through an empty `asm` block, so that the optimiser cannot turn arithmetic on a 0/1
@@ -369,24 +328,27 @@ fn opaque(mut x: u64) -> u64 {
     x
 }
 
-/// The radii, contact reach and effective radius and mass of the two lanes' pairs.
+/// The radii, contact reach and effective radius and mass of the lanes' pairs.
 #[derive(Clone, Copy)]
-struct LaneSpheres {
-    ri: F2,
-    rj: F2,
-    reach: F2,
-    effective_radius: F2,
-    effective_mass: F2,
+struct LaneSpheres<F> {
+    ri: F,
+    rj: F,
+    reach: F,
+    effective_radius: F,
+    effective_mass: F,
 }
 
-impl LaneSpheres {
+impl<F> LaneSpheres<F> {
     /// From the radii and masses of the owners (`i`) and partners (`j`): one division for both
     /// effective quantities, as in the one-pair loop.
     #[inline(always)]
-    fn pair(ri: F2, rj: F2, mi: F2, mj: F2) -> Self {
+    fn pair<const N: usize>(ri: F, rj: F, mi: F, mj: F) -> Self
+    where
+        F: Lanes<N>,
+    {
         let reach = ri + rj;
         let mass_sum = mi + mj;
-        let inverse = F2::splat(1.0) / (reach * mass_sum);
+        let inverse = F::splat(1.0) / (reach * mass_sum);
         LaneSpheres {
             ri,
             rj,
@@ -398,29 +360,20 @@ impl LaneSpheres {
 
     /// The same for pairs of equal spheres (the same operations, so the same bits).
     #[inline(always)]
-    fn uniform(u: &super::pair_forces::UniformSpheres) -> Self {
-        let (r, m) = (F2::splat(u.radius), F2::splat(u.mass));
+    fn uniform<const N: usize>(u: &super::pair_forces::UniformSpheres) -> Self
+    where
+        F: Lanes<N>,
+    {
+        let (r, m) = (F::splat(u.radius), F::splat(u.mass));
         Self::pair(r, r, m, m)
     }
 }
 
-/// A pair whose centre distance is below the contact reach: owner, partner, and the index of its
-/// history in the task's history slice with, in bit 31, [`REACH_FLAG_HIGHER_ID_OWNER`] (the
-/// history changes sign on the owner's side).
-#[derive(Clone, Copy, Default)]
-struct Queued {
-    owner: u32,
-    partner: u32,
-    history: u32,
-}
-
-/// The history index part of [`Queued::history`].
-const HISTORY_INDEX: u32 = (1 << 31) - 1;
-
 /// Reused scratch space of one thread.
 #[derive(Default)]
 struct Scratch {
-    queue: Vec<Queued>,
+    /// Indices (from the task's first pair) of the pairs within reach.
+    queue: Vec<u32>,
     /// Sum of the pair forces / torques of each owner row (the one-pair loop's `fi` / `ti`).
     row_force: Vec<Vector3<f64>>,
     row_torque: Vec<Vector3<f64>>,
@@ -431,12 +384,13 @@ thread_local! {
 }
 
 impl PairPass<'_> {
-    /// [`PairPass::run_hertz_mindlin`] two pairs at a time (same arguments, same bits).
+    /// [`PairPass::run_hertz_mindlin`] several pairs at a time (same arguments, same bits): four
+    /// lanes where the processor has AVX2, else two.
     ///
     /// Three passes, none with a data-dependent branch in its inner loop (in a bed at rest most
     /// neighbour pairs touch only within rounding, which no branch predictor can guess): the
     /// pairs within reach are queued (the others lose their history), the queue is evaluated
-    /// two pairs at a time and summed in queue order, then each owner row's sum is added to
+    /// a lane group at a time and summed in queue order, then each owner row's sum is added to
     /// the owner, which is what the one-pair loop does at the end of each row (nothing else
     /// touches an owner's force after its row: partners have higher indices).
     #[allow(clippy::too_many_arguments)]
@@ -453,55 +407,59 @@ impl PairPass<'_> {
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
     ) -> OverlapRecord {
+        let width = if std::arch::is_x86_feature_detected!("avx2") { LaneWidth::Four } else { LaneWidth::Two };
+        self.run_lanes(width, owners, base, position, velocity, angular_velocity, force, torque, tangential, reach_flags)
+    }
+
+    /// [`Self::run_hertz_mindlin_two_lane`] with a chosen lane width (the tests run both).
+    /// [`LaneWidth::Four`] needs AVX2 (it panics without).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn run_lanes(
+        &self,
+        width: LaneWidth,
+        owners: std::ops::Range<usize>,
+        base: usize,
+        position: &[Vector3<f64>],
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
+    ) -> OverlapRecord {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { queue, row_force, row_torque } = &mut *scratch;
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the processor supports AVX2 (checked just above).
-                unsafe {
-                    self.two_lane_avx2(
-                        owners,
-                        base,
-                        position,
-                        velocity,
-                        angular_velocity,
-                        force,
-                        torque,
-                        tangential,
-                        reach_flags,
-                        queue,
-                        row_force,
-                        row_torque,
-                    )
+            let args = (owners, base, position, velocity, angular_velocity);
+            match width {
+                LaneWidth::Four => {
+                    assert!(std::arch::is_x86_feature_detected!("avx2"), "four lanes need AVX2");
+                    let (o, b, x, v, w) = args;
+                    // SAFETY: the processor supports AVX2 (checked just above).
+                    unsafe { self.four_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque) }
                 }
-            } else {
-                self.two_lane_with(
-                    owners,
-                    base,
-                    position,
-                    velocity,
-                    angular_velocity,
-                    force,
-                    torque,
-                    tangential,
-                    reach_flags,
-                    queue,
-                    row_force,
-                    row_torque,
-                )
+                LaneWidth::Two => {
+                    let (o, b, x, v, w) = args;
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        // SAFETY: the processor supports AVX2 (checked just above).
+                        unsafe { self.two_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque) }
+                    } else {
+                        self.lanes_with::<2, F2>(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque)
+                    }
+                }
             }
         })
     }
 
-    /// [`Self::two_lane_with`] compiled for AVX2: the three-operand (VEX) forms of the same SSE2
-    /// operations save the register copies of the two-operand forms. Only `avx2` is enabled, not
+    /// [`Self::lanes_with`] on four lanes, compiled for AVX2. Only `avx2` is enabled, not
     /// `fma`, so no multiply-add is fused and the bits are those of the SSE2 build.
     ///
     /// # Safety
     /// The processor must support AVX2.
     #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn two_lane_avx2(
+    unsafe fn four_lanes_avx2(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
@@ -512,11 +470,49 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
-        queue: &mut Vec<Queued>,
+        queue: &mut Vec<u32>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
     ) -> OverlapRecord {
-        self.two_lane_with(
+        self.lanes_with::<4, F4>(
+            owners,
+            base,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential,
+            reach_flags,
+            queue,
+            row_force,
+            row_torque,
+        )
+    }
+
+    /// [`Self::lanes_with`] on two lanes compiled for AVX2: the three-operand (VEX) forms of
+    /// the same SSE2 operations save the register copies of the two-operand forms.
+    ///
+    /// # Safety
+    /// The processor must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn two_lanes_avx2(
+        &self,
+        owners: std::ops::Range<usize>,
+        base: usize,
+        position: &[Vector3<f64>],
+        velocity: &[Vector3<f64>],
+        angular_velocity: &[Vector3<f64>],
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        tangential: &mut [Vector3<f64>],
+        reach_flags: &mut [u8],
+        queue: &mut Vec<u32>,
+        row_force: &mut Vec<Vector3<f64>>,
+        row_torque: &mut Vec<Vector3<f64>>,
+    ) -> OverlapRecord {
+        self.lanes_with::<2, F2>(
             owners,
             base,
             position,
@@ -534,7 +530,7 @@ impl PairPass<'_> {
 
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn two_lane_with(
+    fn lanes_with<const N: usize, F: Lanes<N>>(
         &self,
         owners: std::ops::Range<usize>,
         base: usize,
@@ -545,7 +541,7 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
-        queue: &mut Vec<Queued>,
+        queue: &mut Vec<u32>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
     ) -> OverlapRecord {
@@ -553,9 +549,9 @@ impl PairPass<'_> {
         let first_pair = self.offsets[owners.start] as usize;
         let last_pair = self.offsets[owners.end] as usize;
         let pairs = last_pair - first_pair;
-        // What makes the unchecked indexing of `two_pairs` sound: every queued owner, partner
-        // and history index passed the checked indexing of the filter loop below, and these
-        // lengths hold.
+        // What makes the unchecked indexing of `pairs_of_lanes` sound: every queued owner,
+        // partner and history index passed the checked indexing of the filter loop below, and
+        // these lengths hold.
         let span = position.len();
         assert!(
             velocity.len() == span
@@ -568,19 +564,20 @@ impl PairPass<'_> {
                 && owners.end <= base + span,
             "pair pass: inconsistent slices"
         );
-        let uniform = (self.table.material_count() == 1).then(|| LaneProps::splat(self.table.pair(0, 0)));
-        let spheres = self.uniform.map(|u| LaneSpheres::uniform(&u));
-        // Room for every pair plus the duplicate of an odd last pair; written by index so the
-        // append has no branch. Entries are written before they are read, so stale entries of
-        // an earlier call need no clearing.
-        if queue.len() < pairs + 2 {
-            queue.resize(pairs + 2, Queued::default());
+        let uniform = (self.table.material_count() == 1).then(|| LaneProps::<F>::splat(self.table.pair(0, 0)));
+        let spheres = self.uniform.map(|u| LaneSpheres::<F>::uniform(&u));
+        // Room for every pair plus the copies that fill the last lane group (and the last
+        // 16-byte store of the four-pair filter); written by index so the append has no branch. Entries are written before they are read, so stale
+        // entries of an earlier call need no clearing.
+        if queue.len() < pairs + 4 {
+            queue.resize(pairs + 4, 0);
         }
-        let mut queued = queue_within_reach(
-            &self.offsets[owners.start..owners.end + 1],
+        let queued = queue_within_reach(
+            if N == 4 { LaneWidth::Four } else { LaneWidth::Two },
+            owners.clone(),
+            &self.owner[first_pair..last_pair],
             &self.partner[first_pair..last_pair],
             s.radius,
-            owners.clone(),
             base,
             position,
             &mut tangential[..pairs],
@@ -588,9 +585,10 @@ impl PairPass<'_> {
             queue,
             self.uniform.map(|u| u.radius + u.radius),
         );
-        if queued % 2 == 1 {
-            // An odd last pair: lane 1 repeats it and is discarded.
-            queue[queued] = queue[queued - 1];
+        // A last group that is not full: its spare lanes repeat the last pair and are discarded.
+        let groups = queued.div_ceil(N);
+        for k in queued..groups * N {
+            queue[k] = queue[queued - 1];
         }
         // The row sums are zero between calls (each is reset when it is flushed below).
         let rows = owners.len();
@@ -600,54 +598,167 @@ impl PairPass<'_> {
         }
         let mut record = OverlapRecord::default();
         let owner_base = owners.start;
-        for q in queue[..queued.next_multiple_of(2)].chunks_exact(2) {
-            let used = if queued >= 2 { 2 } else { queued };
-            queued = queued.saturating_sub(2);
+        let (pair_owner, pair_partner) = (&self.owner[first_pair..last_pair], &self.partner[first_pair..last_pair]);
+        let (uniform, spheres) = (uniform.as_ref(), spheres.as_ref());
+        let group = |g: usize| -> ([usize; N], usize) { (std::array::from_fn(|k| queue[g * N + k] as usize), (queued - g * N).min(N)) };
+        for g in 0..groups {
+            let (q, used) = group(g);
             // SAFETY: see the assertion above; the queue holds only indices the filter checked.
-            unsafe { self.two_pairs(
-                [q[0], q[1]],
-                used,
-                uniform.as_ref(),
-                spheres.as_ref(),
-                base,
-                owner_base,
-                position,
-                velocity,
-                angular_velocity,
-                force,
-                torque,
-                tangential,
-                row_force,
-                row_torque,
-                &mut record,
-            ) };
+            unsafe {
+                let part = self.normal_part(q, used, pair_owner, pair_partner, uniform, spheres, base, position, &mut record);
+                self.finish_pairs(
+                    &part,
+                    q,
+                    used,
+                    pair_owner,
+                    pair_partner,
+                    reach_flags,
+                    uniform,
+                    spheres,
+                    base,
+                    owner_base,
+                    velocity,
+                    angular_velocity,
+                    force,
+                    torque,
+                    tangential,
+                    row_force,
+                    row_torque,
+                )
+            };
         }
-        for (k, i) in owners.enumerate() {
-            force[i - base] += std::mem::take(&mut row_force[k]);
-            torque[i - base] += std::mem::take(&mut row_torque[k]);
+        // As flat runs of f64 (the same component additions), which the compiler vectorises.
+        let own = owners.start - base..owners.end - base;
+        for (sums, total) in [(&mut row_force[..rows], &mut force[own.clone()]), (&mut row_torque[..rows], &mut torque[own])] {
+            for (sum, total) in flat_mut(sums).iter_mut().zip(flat_mut(total).iter_mut()) {
+                *total += std::mem::take(sum);
+            }
         }
         record
     }
 
-    /// Evaluates the pairs `queue[0]` and `queue[1]` (distance below contact reach) and adds the
-    /// first `used` of them, in order, to the owner rows' sums and the partners' forces.
-    /// `uniform`: the material properties when all pairs share them.
+    /// The normal part of the pairs `queue` (indices into `pair_owner` / `pair_partner`,
+    /// distance below contact reach), one per lane: everything that follows from the positions
+    /// alone (the chain of three square roots: distance, then the Hertz stiffness, then the
+    /// damping). Updates `record` with the first `used` lanes.
     ///
     /// # Safety
-    /// Owners and partners must index the particle slices (`index - base` below their common
-    /// length, `index` below the lengths of the `particles` arrays), owners must lie in the rows
-    /// of `row_force` / `row_torque` from `owner_base`, and history indices in `tangential`.
+    /// The queued indices must index the two slices; owners and partners must index `position`
+    /// (`index - base`) and the `particles` arrays.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    unsafe fn two_pairs(
+    unsafe fn normal_part<const N: usize, F: Lanes<N>>(
         &self,
-        queue: [Queued; 2],
+        queue: [usize; N],
         used: usize,
-        uniform: Option<&LaneProps>,
-        spheres: Option<&LaneSpheres>,
+        pair_owner: &[u32],
+        pair_partner: &[u32],
+        uniform: Option<&LaneProps<F>>,
+        spheres: Option<&LaneSpheres<F>>,
+        base: usize,
+        position: &[Vector3<f64>],
+        record: &mut OverlapRecord,
+    ) -> NormalPart<F> {
+        let owner = queue.map(|k| *pair_owner.get_unchecked(k) as usize);
+        let partner = queue.map(|k| *pair_partner.get_unchecked(k) as usize);
+        let LaneProps { youngs, beta, .. } = self.lane_props(uniform, owner, partner);
+        let LaneSpheres { ri, rj, reach, effective_radius, effective_mass } = self.lane_spheres(spheres, owner, partner);
+        let at = |i: [usize; N]| -> V3<F> { V3::load(i.map(|i| position.as_ptr().add(i - base))) };
+        let d = at(owner).sub(at(partner));
+        let distance = d.norm_squared().sqrt();
+        let overlap = reach - distance;
+        let n = d.scale(F::splat(1.0) / distance);
+        // Normal law (normal_hertz.rs, same operation order).
+        let sqrt_radius_overlap = (effective_radius * overlap).sqrt();
+        let elastic = F::splat(4.0 / 3.0) * youngs * sqrt_radius_overlap * overlap;
+        let stiffness = F::splat(2.0) * youngs * sqrt_radius_overlap;
+        let normal_damping = F::splat(-2.0 * SQRT_FIVE_SIXTHS) * beta * (stiffness * effective_mass).sqrt();
+
+        // The largest overlap so far. Its ratio only grows, so a lane below the threshold of the
+        // record as it is now stays below it after the other lanes' updates: test all lanes at
+        // once and go lane by lane (as the one-pair loop) only when one is above.
+        let smaller = ri.min(rj);
+        if overlap.gt(F::splat(record.ratio * 2.0) * smaller).any() {
+            let overlaps = overlap.to_array();
+            let radii_i = ri.to_array();
+            let radii_j = rj.to_array();
+            for lane in 0..used {
+                let (i, j) = (owner[lane], partner[lane]);
+                let (ri, rj) = (radii_i[lane], radii_j[lane]);
+                let smaller = ri.min(rj);
+                let overlap = overlaps[lane];
+                if overlap > record.ratio * 2.0 * smaller {
+                    let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
+                    *record = OverlapRecord { ratio: overlap / (2.0 * smaller), index, partner: Some(partner), wall: None };
+                }
+            }
+        }
+        NormalPart { n, overlap, sqrt_radius_overlap, elastic, normal_damping }
+    }
+
+    /// The material-pair properties of the lanes' pairs (`uniform` when all share them).
+    ///
+    /// # Safety
+    /// Owners and partners must index the `particles` arrays.
+    #[inline(always)]
+    unsafe fn lane_props<const N: usize, F: Lanes<N>>(
+        &self,
+        uniform: Option<&LaneProps<F>>,
+        owner: [usize; N],
+        partner: [usize; N],
+    ) -> LaneProps<F> {
+        match uniform {
+            Some(p) => *p,
+            None => {
+                let material = |i: usize| *self.particles.material.get_unchecked(i);
+                LaneProps::of(std::array::from_fn(|k| self.table.pair(material(owner[k]), material(partner[k]))))
+            }
+        }
+    }
+
+    /// The sphere quantities of the lanes' pairs (`spheres` when all particles are equal).
+    ///
+    /// # Safety
+    /// Owners and partners must index the `particles` arrays.
+    #[inline(always)]
+    unsafe fn lane_spheres<const N: usize, F: Lanes<N>>(
+        &self,
+        spheres: Option<&LaneSpheres<F>>,
+        owner: [usize; N],
+        partner: [usize; N],
+    ) -> LaneSpheres<F> {
+        let s = &self.particles;
+        let radius = |i: [usize; N]| F::from_array(i.map(|i| *s.radius.get_unchecked(i)));
+        let mass = |i: [usize; N]| F::from_array(i.map(|i| *s.mass.get_unchecked(i)));
+        match spheres {
+            Some(s) => *s,
+            None => LaneSpheres::pair(radius(owner), radius(partner), mass(owner), mass(partner)),
+        }
+    }
+
+    /// The rest of the pairs `queue` after [`Self::normal_part`] gave `part`: the normal force,
+    /// the tangential law with its history, and the sums: the first `used` lanes, in order, go
+    /// to the owner rows' sums and the partners' forces.
+    ///
+    /// # Safety
+    /// The queued indices must index `pair_owner` / `pair_partner` / `reach_flags` /
+    /// `tangential`; owners and partners must index the particle slices (`index - base` below
+    /// their common length, `index` below the lengths of the `particles` arrays), and owners
+    /// must lie in the rows of `row_force` / `row_torque` from `owner_base`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    unsafe fn finish_pairs<const N: usize, F: Lanes<N>>(
+        &self,
+        part: &NormalPart<F>,
+        queue: [usize; N],
+        used: usize,
+        pair_owner: &[u32],
+        pair_partner: &[u32],
+        reach_flags: &[u8],
+        uniform: Option<&LaneProps<F>>,
+        spheres: Option<&LaneSpheres<F>>,
         base: usize,
         owner_base: usize,
-        position: &[Vector3<f64>],
         velocity: &[Vector3<f64>],
         angular_velocity: &[Vector3<f64>],
         force: &mut [Vector3<f64>],
@@ -655,82 +766,45 @@ impl PairPass<'_> {
         tangential: &mut [Vector3<f64>],
         row_force: &mut [Vector3<f64>],
         row_torque: &mut [Vector3<f64>],
-        record: &mut OverlapRecord,
     ) {
-        let s = &self.particles;
-        let [a, b] = queue;
-        let (ia, ib, ja, jb) = (a.owner as usize, b.owner as usize, a.partner as usize, b.partner as usize);
-        let (ha, hb) = ((a.history & HISTORY_INDEX) as usize, (b.history & HISTORY_INDEX) as usize);
-        // Unchecked reads (see the safety conditions).
-        let radius = |i: usize| *s.radius.get_unchecked(i);
-        let mass = |i: usize| *s.mass.get_unchecked(i);
-        #[inline(always)]
-        unsafe fn at_base(values: &[Vector3<f64>], i: usize, base: usize) -> &Vector3<f64> {
-            values.get_unchecked(i - base)
-        }
-        let at = |values: &'_ [Vector3<f64>], i: usize| -> Vector3<f64> { *at_base(values, i, base) };
-        let props = match uniform {
-            Some(p) => *p,
-            None => {
-                let material = |i: usize| *s.material.get_unchecked(i);
-                LaneProps::pair(self.table.pair(material(ia), material(ja)), self.table.pair(material(ib), material(jb)))
-            }
-        };
-        let LaneProps { youngs, shear, beta, friction, damping_scale } = props;
-        let LaneSpheres { ri, rj, reach, effective_radius, effective_mass } = match spheres {
-            Some(s) => *s,
-            None => LaneSpheres::pair(
-                F2::new(radius(ia), radius(ib)),
-                F2::new(radius(ja), radius(jb)),
-                F2::new(mass(ia), mass(ib)),
-                F2::new(mass(ja), mass(jb)),
-            ),
-        };
-        // History is stored from the lower-id side: -1 where the owner has the higher id (bit 31
-        // of the queue entry, from the reach flags of the neighbour build), as `id(i) < id(j)`
-        // gives in the one-pair loop.
-        let sign_of = |q: Queued| f64::from_bits(1.0f64.to_bits() | u64::from(q.history >> 31) << 63);
-        let sign = F2::new(sign_of(a), sign_of(b));
-        let dt = F2::splat(self.dt);
-        let zero = F2::splat(0.0);
-
-        let d = V2::load(&at(position, ia), &at(position, ib)).sub(V2::load(&at(position, ja), &at(position, jb)));
-        let distance = d.norm_squared().sqrt();
-        let overlap = reach - distance;
+        let owner = queue.map(|k| *pair_owner.get_unchecked(k) as usize);
+        let partner = queue.map(|k| *pair_partner.get_unchecked(k) as usize);
+        let history = queue;
+        let LaneProps { shear, friction, damping_scale, .. } = self.lane_props(uniform, owner, partner);
+        let LaneSpheres { ri, rj, .. } = self.lane_spheres(spheres, owner, partner);
+        let NormalPart { n, overlap, sqrt_radius_overlap, elastic, normal_damping } = *part;
+        let at = |values: &[Vector3<f64>], i: [usize; N]| -> V3<F> { V3::load(i.map(|i| values.as_ptr().add(i - base))) };
+        // History is stored from the lower-id side: -1 where the owner has the higher id (a
+        // reach flag of the neighbour build), as `id(i) < id(j)` gives in the one-pair loop.
+        let sign = F::from_array(queue.map(|k| {
+            let higher = *reach_flags.get_unchecked(k) & REACH_FLAG_HIGHER_ID_OWNER != 0;
+            f64::from_bits(1.0f64.to_bits() | u64::from(higher) << 63)
+        }));
+        let dt = F::splat(self.dt);
+        let zero = F::splat(0.0);
         // `!(overlap > 0)`: touching only within rounding, no force and no history.
         let active = overlap.gt(zero);
-        let n = d.scale(F2::splat(1.0) / distance);
-        let w_sum = V2::load(&at(angular_velocity, ia), &at(angular_velocity, ib))
-            .scale(ri)
-            .add(V2::load(&at(angular_velocity, ja), &at(angular_velocity, jb)).scale(rj));
-        let relative_velocity = V2::load(&at(velocity, ia), &at(velocity, ib))
-            .sub(V2::load(&at(velocity, ja), &at(velocity, jb)))
-            .sub(w_sum.cross(n));
-
-        // Normal law (normal_hertz.rs, same operation order).
+        let w_sum = at(angular_velocity, owner).scale(ri).add(at(angular_velocity, partner).scale(rj));
+        let relative_velocity = at(velocity, owner).sub(at(velocity, partner)).sub(w_sum.cross(n));
         let normal_speed = relative_velocity.dot(n);
-        let sqrt_radius_overlap = (effective_radius * overlap).sqrt();
-        let elastic = F2::splat(4.0 / 3.0) * youngs * sqrt_radius_overlap * overlap;
-        let stiffness = F2::splat(2.0) * youngs * sqrt_radius_overlap;
-        let normal_damping = F2::splat(-2.0 * SQRT_FIVE_SIXTHS) * beta * (stiffness * effective_mass).sqrt();
         let normal_force = (elastic - normal_damping * normal_speed).max_zero();
 
         // Tangential law (tangential_mindlin.rs, same operation order).
         let tangential_velocity = relative_velocity.sub(n.scale(normal_speed));
-        let mut spring = V2::load(tangential.get_unchecked(ha), tangential.get_unchecked(hb)).scale(sign);
+        let mut spring = V3::load(history.map(|h| tangential.as_ptr().add(h))).scale(sign);
         let old_squared = spring.norm_squared();
         let rotate = old_squared.gt(zero);
         // The square root and division are the expensive part (the divider is not pipelined):
-        // skipped when neither lane has a spring (a new contact, or a bed falling as a block).
+        // skipped when no lane has a spring (a new contact, or a bed falling as a block).
         if rotate.any() {
             let projected = spring.sub(n.scale(spring.dot(n)));
             let new_squared = projected.norm_squared();
-            let rotated = new_squared.gt(zero).select3(projected.scale((old_squared / new_squared).sqrt()), V2::zero());
+            let rotated = new_squared.gt(zero).select3(projected.scale((old_squared / new_squared).sqrt()), V3::zero());
             spring = rotate.select3(rotated, spring);
         }
         spring = spring.add(tangential_velocity.scale(dt));
         let limit = friction * normal_force;
-        let stiffness_t = F2::splat(8.0) * shear * sqrt_radius_overlap;
+        let stiffness_t = F::splat(8.0) * shear * sqrt_radius_overlap;
         let damping_t = normal_damping * damping_scale;
         let trial = spring.scale(stiffness_t).add(tangential_velocity.scale(damping_t)).neg();
         let trial_squared = trial.norm_squared();
@@ -744,46 +818,56 @@ impl PairPass<'_> {
             tangential_force = sticks.select3(trial, limited);
             spring = sticks.select3(spring, slid_spring);
         }
-        tangential_force = has_limit.select3(tangential_force, V2::zero());
-        spring = has_limit.select3(spring, V2::zero());
+        tangential_force = has_limit.select3(tangential_force, V3::zero());
+        spring = has_limit.select3(spring, V3::zero());
         // Inactive lanes: zero history, and +0 force and torque, whose addition changes no bit
         // (a sum started at +0 never becomes -0), so they need no branch below.
-        let new_history = active.select3(spring.scale(sign), V2::zero());
-        let contact_force = active.select3(n.scale(normal_force).add(tangential_force), V2::zero());
+        let new_history = active.select3(spring.scale(sign), V3::zero()).lanes();
+        let contact_force = active.select3(n.scale(normal_force).add(tangential_force), V3::zero());
         let moment = n.cross(contact_force);
-        let torque_i = active.select3(moment.scale(ri), V2::zero());
-        let torque_j = active.select3(moment.scale(rj), V2::zero());
+        let torque_i = active.select3(moment.scale(ri), V3::zero()).lanes();
+        let torque_j = active.select3(moment.scale(rj), V3::zero()).lanes();
+        let contact_force = contact_force.lanes();
 
-        for (lane, q) in queue.iter().enumerate().take(used) {
-            let (i, j) = (q.owner as usize, q.partner as usize);
-            *tangential.get_unchecked_mut((q.history & HISTORY_INDEX) as usize) = new_history.lane(lane);
-            let f = contact_force.lane(lane);
+        for lane in 0..used {
+            let (i, j) = (owner[lane], partner[lane]);
+            *tangential.get_unchecked_mut(history[lane]) = new_history[lane];
+            let f = contact_force[lane];
             *row_force.get_unchecked_mut(i - owner_base) += f;
-            *row_torque.get_unchecked_mut(i - owner_base) -= torque_i.lane(lane);
+            *row_torque.get_unchecked_mut(i - owner_base) -= torque_i[lane];
             *force.get_unchecked_mut(j - base) -= f;
-            *torque.get_unchecked_mut(j - base) -= torque_j.lane(lane);
-        }
-        // The largest overlap so far. Its ratio only grows, so a lane below the threshold of the
-        // record as it is now stays below it after the other lane's update: test both lanes at
-        // once and go lane by lane (as the one-pair loop) only when one is above.
-        let smaller = F2(_mm_min_pd(ri.0, rj.0));
-        if !overlap.gt(F2::splat(record.ratio * 2.0) * smaller).any() {
-            return;
-        }
-        let overlaps = overlap.lanes();
-        let radii_i = ri.lanes();
-        let radii_j = rj.lanes();
-        for (lane, q) in queue.iter().enumerate().take(used) {
-            let (i, j) = (q.owner as usize, q.partner as usize);
-            let (ri, rj) = (radii_i[lane], radii_j[lane]);
-            let smaller = ri.min(rj);
-            let overlap = overlaps[lane];
-            if overlap > record.ratio * 2.0 * smaller {
-                let (index, partner) = if rj < ri { (j, i) } else { (i, j) };
-                *record = OverlapRecord { ratio: overlap / (2.0 * smaller), index, partner: Some(partner), wall: None };
-            }
+            *torque.get_unchecked_mut(j - base) -= torque_j[lane];
         }
     }
+}
+
+/// What [`PairPass::normal_part`] hands to [`PairPass::finish_pairs`] for one lane group.
+#[derive(Clone, Copy)]
+struct NormalPart<F> {
+    n: V3<F>,
+    overlap: F,
+    sqrt_radius_overlap: F,
+    elastic: F,
+    normal_damping: F,
+}
+
+
+/// The components of `v` in storage order.
+#[inline(always)]
+fn flat_mut(v: &mut [Vector3<f64>]) -> &mut [f64] {
+    const _: () = assert!(std::mem::size_of::<Vector3<f64>>() == 24 && std::mem::align_of::<Vector3<f64>>() == 8);
+    // SAFETY: Vector3<f64> is three contiguous f64 (asserted above), so a slice of n of them
+    // is 3n f64 with the same lifetime and alignment; the borrow is exclusive.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr() as *mut f64, v.len() * 3) }
+}
+
+/// How many pairs the kernel evaluates at once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum LaneWidth {
+    /// SSE2 (every x86-64 processor).
+    Two,
+    /// AVX (run only after a run-time check for AVX2).
+    Four,
 }
 
 #[cfg(test)]
@@ -793,11 +877,13 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     use super::super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
+    use super::LaneWidth;
     use crate::contact::{ContactModel, Material, PairTable, RestitutionDamping};
 
     // Reference: the one-pair loop `run_hertz_mindlin` (itself checked against
-    // `ContactModel::force` by the Chung-Ooi, energy and determinism tests). The two-lane path
-    // must give the same bits: random pairs that miss, touch within rounding, stick and slide,
+    // `ContactModel::force` by the Chung-Ooi, energy and determinism tests). The two- and
+    // four-lane paths (each with its filter: one pair at a time, four at a time) must give the
+    // same bits: random pairs that miss, touch within rounding, stick and slide,
     // two materials, odd and even numbers of touching pairs per row, random history.
     #[test]
     fn two_lane_kernel_gives_the_one_pair_bits() {
@@ -853,13 +939,15 @@ mod tests {
         let particles = ParticleView { radius: &radius, mass: &mass, inertia: &inertia, id: &id, material: &material };
         let uniform = UniformSpheres::of(&radius, &mass);
         assert_eq!(uniform.is_some(), equal);
-        let pass = PairPass { particles, offsets: &offsets, partner: &partner, model: &model, table: &table, dt: 2e-6, uniform };
+        let mut owner = Vec::new();
+        crate::neighbour::owners_from_offsets(&offsets, &mut owner);
+        let pass = PairPass { particles, offsets: &offsets, partner: &partner, owner: &owner, model: &model, table: &table, dt: 2e-6, uniform };
         let moved: Vec<Vector3<f64>> =
             position.iter().enumerate().map(|(k, p)| if k % 3 == 0 { p + Vector3::new(2e-4, -1e-4, 0.0) } else { *p }).collect();
         let mut all_flags = Vec::new();
         crate::neighbour::reach_flags_from_history(&offsets, &partner, &id, &history, &[], &mut all_flags);
         assert!(all_flags.iter().any(|f| f & crate::neighbour::REACH_FLAG_HIGHER_ID_OWNER != 0));
-        let run = |two_lane: bool, owners: std::ops::Range<usize>| {
+        let run = |lanes: Option<LaneWidth>, owners: std::ops::Range<usize>| {
             let mut force = vec![Vector3::new(1e-3, 0.0, -2e-3); n];
             let mut torque = vec![Vector3::zeros(); n];
             let pairs = offsets[owners.start] as usize..offsets[owners.end] as usize;
@@ -870,10 +958,11 @@ mod tests {
             // Two passes, the second with some particles moved, so that pairs leave and enter
             // reach with the history (and the two-lane path's reach flags) of the first.
             for x in [&position, &moved] {
-                record = if two_lane {
-                    pass.run_hertz_mindlin_two_lane(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential, &mut flags)
-                } else {
-                    pass.run_hertz_mindlin(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential)
+                record = match lanes {
+                    Some(width) => {
+                        pass.run_lanes(width, owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential, &mut flags)
+                    }
+                    None => pass.run_hertz_mindlin(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential),
                 };
             }
             (force, torque, tangential, record)
@@ -881,12 +970,19 @@ mod tests {
         let bits = |v: &[Vector3<f64>]| v.iter().flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
         let mut touching = 0;
         for owners in [0..n, 0..1, 3..4, 5..97, 100..n] {
-            let one = run(false, owners.clone());
-            let two = run(true, owners.clone());
-            assert_eq!(bits(&one.0), bits(&two.0), "forces, owners {owners:?}");
-            assert_eq!(bits(&one.1), bits(&two.1), "torques, owners {owners:?}");
-            assert_eq!(bits(&one.2), bits(&two.2), "history, owners {owners:?}");
-            assert_eq!(one.3, two.3, "largest overlap, owners {owners:?}");
+            let one = run(None, owners.clone());
+            // Four lanes (and the four-pair filter) only where the processor has AVX2.
+            let mut widths = vec![LaneWidth::Two];
+            if std::arch::is_x86_feature_detected!("avx2") {
+                widths.push(LaneWidth::Four);
+            }
+            for width in widths {
+                let lanes = run(Some(width), owners.clone());
+                assert_eq!(bits(&one.0), bits(&lanes.0), "forces, owners {owners:?}, {width:?} lanes");
+                assert_eq!(bits(&one.1), bits(&lanes.1), "torques, owners {owners:?}, {width:?} lanes");
+                assert_eq!(bits(&one.2), bits(&lanes.2), "history, owners {owners:?}, {width:?} lanes");
+                assert_eq!(one.3, lanes.3, "largest overlap, owners {owners:?}, {width:?} lanes");
+            }
             touching += one.2.iter().filter(|h| **h != Vector3::zeros()).count();
         }
         assert!(touching > 100, "only {touching} pairs kept history");
