@@ -280,14 +280,16 @@ unsafe fn filter_four<const UNIFORM: bool>(p: &FilterPairs, out: FilterOutput) -
     let (owner, partner, radius, base) = (p.owner, p.partner, p.radius, p.base);
     let pairs = partner.len();
     let reach_squared = F4::splat(p.uniform_reach * p.uniform_reach);
-    let x = p.position.as_ptr();
+    // Indexed by particle (`base` off the start): the address of particle i is then one
+    // scaled index from `i`, without subtracting `base` from each index.
+    let x = p.position.as_ptr().wrapping_sub(base);
     let mut queued = 0usize;
     let groups = pairs / 4;
     for g in 0..groups {
         let k = 4 * g;
         let i: [usize; 4] = std::array::from_fn(|l| *owner.get_unchecked(k + l) as usize);
         let j: [usize; 4] = std::array::from_fn(|l| *partner.get_unchecked(k + l) as usize);
-        let d = V3::<F4>::load(i.map(|i| x.add(i - base))).sub(V3::load(j.map(|j| x.add(j - base))));
+        let d = V3::<F4>::load(i.map(|i| x.wrapping_add(i))).sub(V3::load(j.map(|j| x.wrapping_add(j))));
         let limit = if UNIFORM {
             reach_squared
         } else {
@@ -663,7 +665,8 @@ impl PairPass<'_> {
         let partner = queue.map(|k| *pair_partner.get_unchecked(k) as usize);
         let LaneProps { youngs, beta, .. } = self.lane_props(uniform, owner, partner);
         let LaneSpheres { ri, rj, reach, effective_radius, effective_mass } = self.lane_spheres(spheres, owner, partner);
-        let at = |i: [usize; N]| -> V3<F> { V3::load(i.map(|i| position.as_ptr().add(i - base))) };
+        let x = position.as_ptr().wrapping_sub(base);
+        let at = |i: [usize; N]| -> V3<F> { V3::load(i.map(|i| x.wrapping_add(i))) };
         let d = at(owner).sub(at(partner));
         let distance = d.norm_squared().sqrt();
         let overlap = reach - distance;
@@ -773,7 +776,8 @@ impl PairPass<'_> {
         let LaneProps { shear, friction, damping_scale, .. } = self.lane_props(uniform, owner, partner);
         let LaneSpheres { ri, rj, .. } = self.lane_spheres(spheres, owner, partner);
         let NormalPart { n, overlap, sqrt_radius_overlap, elastic, normal_damping } = *part;
-        let at = |values: &[Vector3<f64>], i: [usize; N]| -> V3<F> { V3::load(i.map(|i| values.as_ptr().add(i - base))) };
+        // Indexed by particle (see `filter_four`).
+        let at = |values: &[Vector3<f64>], i: [usize; N]| -> V3<F> { V3::load(i.map(|i| values.as_ptr().wrapping_sub(base).wrapping_add(i))) };
         // History is stored from the lower-id side: -1 where the owner has the higher id (a
         // reach flag of the neighbour build), as `id(i) < id(j)` gives in the one-pair loop.
         let sign = F::from_array(queue.map(|k| {
@@ -829,14 +833,17 @@ impl PairPass<'_> {
         let torque_j = active.select3(moment.scale(rj), V3::zero()).lanes();
         let contact_force = contact_force.lanes();
 
+        let by_particle = |v: &mut [Vector3<f64>], from: usize| v.as_mut_ptr().wrapping_sub(from);
+        let (row_f, row_t) = (by_particle(row_force, owner_base), by_particle(row_torque, owner_base));
+        let (f_j, t_j) = (by_particle(force, base), by_particle(torque, base));
         for lane in 0..used {
             let (i, j) = (owner[lane], partner[lane]);
             *tangential.get_unchecked_mut(history[lane]) = new_history[lane];
             let f = contact_force[lane];
-            *row_force.get_unchecked_mut(i - owner_base) += f;
-            *row_torque.get_unchecked_mut(i - owner_base) -= torque_i[lane];
-            *force.get_unchecked_mut(j - base) -= f;
-            *torque.get_unchecked_mut(j - base) -= torque_j[lane];
+            *row_f.wrapping_add(i) += f;
+            *row_t.wrapping_add(i) -= torque_i[lane];
+            *f_j.wrapping_add(j) -= f;
+            *t_j.wrapping_add(j) -= torque_j[lane];
         }
     }
 }
