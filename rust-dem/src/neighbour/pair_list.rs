@@ -6,7 +6,7 @@
 //! the rolling model keeps history) is the contact history of pair `k`, always expressed from
 //! the side of the pair's particle with the lower stable id, so it does not depend on the storage
 //! order. Memory per pair: 4 bytes (partner) + 24 bytes (tangential spring) + 1 byte (reach
-//! flag) [+ 24 rolling].
+//! flag) + 4 bytes (owner) [+ 24 rolling].
 //!
 //! At a rebuild the particles are first reordered into cell order (slab axis slowest) and the
 //! history of every pair in contact follows its two particles through the permutation (so it is
@@ -58,7 +58,7 @@ pub struct NeighbourList {
     pub builds: u64,
     /// One byte per pair. Bit 0 ([`REACH_FLAG_HISTORY`]): the pair's history may be non-zero
     /// (it was within contact reach when last evaluated, or got history at the last build); the
-    /// two-lane pair pass reads it instead of the history of the many pairs out of reach. Bit 1
+    /// multi-lane pair pass reads it instead of the history of the many pairs out of reach. Bit 1
     /// ([`REACH_FLAG_HIGHER_ID_OWNER`]): the owner has the higher stable id, so the history
     /// (kept from the lower-id side) changes sign on the owner's side. Not stored in restart
     /// files: [`NeighbourList::refresh_reach_flags`] rebuilds them from the history and the ids.

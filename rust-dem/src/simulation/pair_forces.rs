@@ -96,7 +96,7 @@ pub struct PairPass<'a> {
     pub table: &'a PairTable,
     /// Time step, s.
     pub dt: f64,
-    /// `Some` when every particle has this radius and mass: the two-lane path then uses the
+    /// `Some` when every particle has this radius and mass: the multi-lane path then uses the
     /// pair quantities that follow from them as constants (computed the same way, so the same
     /// bits) instead of loading and combining them per pair.
     pub uniform: Option<UniformSpheres>,
@@ -107,7 +107,7 @@ impl PairPass<'_> {
     /// whose entry 0 is particle `base` (as for `position` / `velocity` / `angular_velocity`,
     /// which must cover every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
     /// may be empty when no rolling history is kept); `reach_flags` are these pairs' entries of
-    /// [`crate::neighbour::NeighbourList::reach_flags`] (kept up to date by the two-lane path,
+    /// [`crate::neighbour::NeighbourList::reach_flags`] (kept up to date by the multi-lane path,
     /// the only one that reads them). Returns the largest overlap.
     #[allow(clippy::too_many_arguments)]
     pub fn run(

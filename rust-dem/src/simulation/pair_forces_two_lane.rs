@@ -1,16 +1,19 @@
-//! Hertz-Mindlin pair forces two pairs at a time in the two lanes of an SSE2 register.
+//! Hertz-Mindlin pair forces several pairs at a time: four in an AVX register where the
+//! processor has AVX2 (checked at run time), else two in an SSE2 register.
 //!
 //! Why: a touching pair costs five square roots and up to six divisions whose latency the
-//! one-pair loop cannot hide; packed `sqrtpd` / `divpd` on two lanes cost about what one scalar
-//! operation costs, and the two pairs' dependency chains overlap. SSE2 is part of every x86-64
-//! processor, so this needs no feature check; the AVX2 build of the same code only changes the
-//! instruction encoding.
+//! one-pair loop cannot hide; packed `sqrtpd` / `divpd` cost about what one scalar operation
+//! costs (on processors that execute 256-bit operations at full width, such as AMD Zen 2 and
+//! later, four lanes cost what two do), and the pairs' dependency chains overlap. SSE2 is part
+//! of every x86-64 processor, so the two-lane form needs no feature check; its AVX2 build only
+//! changes the instruction encoding. The lanes are in `simd_lanes.rs`.
 //!
-//! Same bits as [`PairPass::run_hertz_mindlin`]: every lane performs the same IEEE operations
-//! in the same order (packed square root and division are correctly rounded like the scalar
-//! ones; no fused multiply-add is used anywhere), branches become lane selects of values that
-//! are computed either way, and the forces are summed one pair after the other in list order by
-//! scalar code, exactly as the one-pair loop sums them. The unit test below checks the bits.
+//! Same bits as [`PairPass::run_hertz_mindlin`] at either width: every lane performs the same
+//! IEEE operations in the same order (packed square root and division are correctly rounded
+//! like the scalar ones; no fused multiply-add is used anywhere), branches become lane selects
+//! of values that are computed either way, and the forces are summed one pair after the other
+//! in list order by scalar code, exactly as the one-pair loop sums them. The unit test below
+//! checks the bits of both widths.
 
 #![cfg(target_arch = "x86_64")]
 
@@ -220,7 +223,7 @@ unsafe fn filter_one_from<const UNIFORM: bool>(p: &FilterPairs, out: FilterOutpu
         if u64::from(old & REACH_FLAG_HISTORY) > within {
             *tangential.get_unchecked_mut(k) = Vector3::zeros();
         }
-        *flag = (old & REACH_FLAG_HIGHER_ID_OWNER) | within as u8 * REACH_FLAG_HISTORY;
+        *flag = (old & REACH_FLAG_HIGHER_ID_OWNER) | (within as u8 * REACH_FLAG_HISTORY);
     }
     queued
 }
@@ -963,7 +966,7 @@ mod tests {
             let mut flags = all_flags[pairs].to_vec();
             let mut record = OverlapRecord::default();
             // Two passes, the second with some particles moved, so that pairs leave and enter
-            // reach with the history (and the two-lane path's reach flags) of the first.
+            // reach with the history (and the multi-lane paths' reach flags) of the first.
             for x in [&position, &moved] {
                 record = match lanes {
                     Some(width) => {
