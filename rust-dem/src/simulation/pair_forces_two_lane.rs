@@ -412,17 +412,21 @@ impl PairPass<'_> {
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
     ) -> OverlapRecord {
-        let width = if std::arch::is_x86_feature_detected!("avx2") { LaneWidth::Four } else { LaneWidth::Two };
-        self.run_lanes(width, owners, base, position, velocity, angular_velocity, force, torque, tangential, reach_flags)
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        let width = if avx2 && full_width_avx() { LaneWidth::Four } else { LaneWidth::Two };
+        let filter = if avx2 { LaneWidth::Four } else { LaneWidth::Two };
+        self.run_lanes(width, filter, owners, base, position, velocity, angular_velocity, force, torque, tangential, reach_flags)
     }
 
-    /// [`Self::run_hertz_mindlin_two_lane`] with a chosen lane width (the tests run both).
-    /// [`LaneWidth::Four`] needs AVX2 (it panics without).
+    /// [`Self::run_hertz_mindlin_two_lane`] with a chosen lane width of the kernel and of the
+    /// filter (the tests run each combination; all give the same bits). [`LaneWidth::Four`]
+    /// needs AVX2 (it panics without).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(super) fn run_lanes(
         &self,
         width: LaneWidth,
+        filter: LaneWidth,
         owners: std::ops::Range<usize>,
         base: usize,
         position: &[Vector3<f64>],
@@ -442,15 +446,15 @@ impl PairPass<'_> {
                     assert!(std::arch::is_x86_feature_detected!("avx2"), "four lanes need AVX2");
                     let (o, b, x, v, w) = args;
                     // SAFETY: the processor supports AVX2 (checked just above).
-                    unsafe { self.four_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque) }
+                    unsafe { self.four_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, filter, queue, row_force, row_torque) }
                 }
                 LaneWidth::Two => {
                     let (o, b, x, v, w) = args;
                     if std::arch::is_x86_feature_detected!("avx2") {
                         // SAFETY: the processor supports AVX2 (checked just above).
-                        unsafe { self.two_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque) }
+                        unsafe { self.two_lanes_avx2(o, b, x, v, w, force, torque, tangential, reach_flags, filter, queue, row_force, row_torque) }
                     } else {
-                        self.lanes_with::<2, F2>(o, b, x, v, w, force, torque, tangential, reach_flags, queue, row_force, row_torque)
+                        self.lanes_with::<2, F2>(o, b, x, v, w, force, torque, tangential, reach_flags, filter, queue, row_force, row_torque)
                     }
                 }
             }
@@ -475,6 +479,7 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
+        filter: LaneWidth,
         queue: &mut Vec<u32>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
@@ -489,6 +494,7 @@ impl PairPass<'_> {
             torque,
             tangential,
             reach_flags,
+            filter,
             queue,
             row_force,
             row_torque,
@@ -513,6 +519,7 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
+        filter: LaneWidth,
         queue: &mut Vec<u32>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
@@ -527,6 +534,7 @@ impl PairPass<'_> {
             torque,
             tangential,
             reach_flags,
+            filter,
             queue,
             row_force,
             row_torque,
@@ -546,6 +554,7 @@ impl PairPass<'_> {
         torque: &mut [Vector3<f64>],
         tangential: &mut [Vector3<f64>],
         reach_flags: &mut [u8],
+        filter: LaneWidth,
         queue: &mut Vec<u32>,
         row_force: &mut Vec<Vector3<f64>>,
         row_torque: &mut Vec<Vector3<f64>>,
@@ -578,7 +587,7 @@ impl PairPass<'_> {
             queue.resize(pairs + 4, 0);
         }
         let queued = queue_within_reach(
-            if N == 4 { LaneWidth::Four } else { LaneWidth::Two },
+            filter,
             owners.clone(),
             &self.owner[first_pair..last_pair],
             &self.partner[first_pair..last_pair],
@@ -871,6 +880,29 @@ fn flat_mut(v: &mut [Vector3<f64>]) -> &mut [f64] {
     unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr() as *mut f64, v.len() * 3) }
 }
 
+/// Whether the processor runs 256-bit operations at full width. False on AMD family 17h before
+/// model 30h (Zen 1 and Zen+), which splits them into two 128-bit halves: there four lanes
+/// cost what two twice do, and the four-lane kernel's extra register spills make it slower
+/// than two lanes (measured in session 3 on such a processor: 14 %). Only a speed choice: every
+/// width gives the same bits.
+fn full_width_avx() -> bool {
+    static FULL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FULL.get_or_init(|| {
+        use std::arch::x86_64::__cpuid;
+        let vendor = __cpuid(0);
+        // "AuthenticAMD" in ebx, edx, ecx.
+        let amd = (vendor.ebx, vendor.edx, vendor.ecx) == (0x6874_7541, 0x6974_6e65, 0x444d_4163);
+        if !amd {
+            return true;
+        }
+        let signature = __cpuid(1).eax;
+        let base_family = (signature >> 8) & 0xf;
+        let family = base_family + if base_family == 0xf { (signature >> 20) & 0xff } else { 0 };
+        let model = ((signature >> 4) & 0xf) | (((signature >> 16) & 0xf) << 4);
+        !(family == 0x17 && model < 0x30)
+    })
+}
+
 /// How many pairs the kernel evaluates at once.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum LaneWidth {
@@ -957,7 +989,7 @@ mod tests {
         let mut all_flags = Vec::new();
         crate::neighbour::reach_flags_from_history(&offsets, &partner, &id, &history, &[], &mut all_flags);
         assert!(all_flags.iter().any(|f| f & crate::neighbour::REACH_FLAG_HIGHER_ID_OWNER != 0));
-        let run = |lanes: Option<LaneWidth>, owners: std::ops::Range<usize>| {
+        let run = |lanes: Option<(LaneWidth, LaneWidth)>, owners: std::ops::Range<usize>| {
             let mut force = vec![Vector3::new(1e-3, 0.0, -2e-3); n];
             let mut torque = vec![Vector3::zeros(); n];
             let pairs = offsets[owners.start] as usize..offsets[owners.end] as usize;
@@ -969,9 +1001,19 @@ mod tests {
             // reach with the history (and the multi-lane paths' reach flags) of the first.
             for x in [&position, &moved] {
                 record = match lanes {
-                    Some(width) => {
-                        pass.run_lanes(width, owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential, &mut flags)
-                    }
+                    Some((width, filter)) => pass.run_lanes(
+                        width,
+                        filter,
+                        owners.clone(),
+                        0,
+                        x,
+                        &velocity,
+                        &angular,
+                        &mut force,
+                        &mut torque,
+                        &mut tangential,
+                        &mut flags,
+                    ),
                     None => pass.run_hertz_mindlin(owners.clone(), 0, x, &velocity, &angular, &mut force, &mut torque, &mut tangential),
                 };
             }
@@ -981,10 +1023,10 @@ mod tests {
         let mut touching = 0;
         for owners in [0..n, 0..1, 3..4, 5..97, 100..n] {
             let one = run(None, owners.clone());
-            // Four lanes (and the four-pair filter) only where the processor has AVX2.
-            let mut widths = vec![LaneWidth::Two];
+            // Kernel and filter widths; four lanes only where the processor has AVX2.
+            let mut widths = vec![(LaneWidth::Two, LaneWidth::Two)];
             if std::arch::is_x86_feature_detected!("avx2") {
-                widths.push(LaneWidth::Four);
+                widths.extend([(LaneWidth::Four, LaneWidth::Four), (LaneWidth::Two, LaneWidth::Four)]);
             }
             for width in widths {
                 let lanes = run(Some(width), owners.clone());
