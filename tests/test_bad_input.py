@@ -101,7 +101,7 @@ def test_misspelt_entry(foam, case):
     message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
     assert "constant/demProperties: unknown entry 'voidFractionModle'" in message
     assert ("Valid entries: coupling, voidFractionModel, voidFractionMin, "
-            "smoothing, demTimeStepFraction, particles") in message
+            "smoothing, demTimeStepFraction, interpolation, particles") in message
 
 
 @pytest.mark.parametrize(
@@ -110,6 +110,8 @@ def test_misspelt_entry(foam, case):
         ("coupling twoway;\n", "'coupling' is 'twoway'", "Valid choices: off, oneWay, twoWay"),
         ("coupling off;\nvoidFractionModel satellite;\n", "'voidFractionModel' is 'satellite'",
          "Valid choices: centre, divided"),
+        ("coupling off;\ninterpolation cellpoint;\n", "'interpolation' is 'cellpoint'",
+         "Valid choices: mappingWeights, cell, inverseDistance, cellPoint"),
         ("coupling off;\nsmoothing { type gaussian; }\n", "'type' is 'gaussian'",
          "Valid choices: none, diffusion"),
         ("coupling off;\nsmoothing { type diffusion; lenght 0.01; }\n", "unknown entry 'lenght'",
@@ -126,7 +128,7 @@ def test_misspelt_entry(foam, case):
         ("coupling off;\nparticleWriteInterval -0.01;\n", "'particleWriteInterval' is -0.01",
          "Valid: the particle output interval in s of simulated time, > 0"),
     ],
-    ids=["coupling", "voidFractionModel", "smoothing-type", "smoothing-keyword",
+    ids=["coupling", "voidFractionModel", "interpolation", "smoothing-type", "smoothing-keyword",
          "smoothing-length", "voidFractionMin", "demTimeStepFraction",
          "particleWriteInterval-zero", "particleWriteInterval-negative"],
 )
@@ -149,6 +151,7 @@ def test_settings_in_effect_are_printed(foam, case):
         "coupling             off",
         "voidFractionModel    centre",
         "voidFractionMin      0.3",
+        "interpolation        mappingWeights",
         "smoothing            { type none; length 0; }",
         "demTimeStepFraction  0.2",
         "particleWriteInterval (the fluid's write times)",
