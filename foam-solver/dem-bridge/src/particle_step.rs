@@ -13,10 +13,8 @@
 //! of that balance is reported every step (`StepReport::momentum_mismatch`). With an
 //! `interpolation` other than `mappingWeights` the particles also see the lagged correction d
 //! (`MeshCoupling::seen_velocity_correction`, from the velocity of step k - 1), kept with beta,
-//! and the fluid gets its reaction in `forceDensity`, so the balance stays exact.
-//!
-//! In the mapping and beta of that step, the correction is part of the fluid velocity the
-//! particles see: the slip speed of the drag correlation is |W U + d - v|.
+//! and the fluid gets its reaction in `forceDensity`, so the balance stays exact. The slip
+//! speed of the drag correlation is taken with the same velocity, |W U + d - v|.
 //!
 //! The fluid forces on the particles are frozen over the DEM sub-steps of one fluid step (the
 //! fluid is frozen too); that is stable while dt_fluid is small against the particle relaxation
