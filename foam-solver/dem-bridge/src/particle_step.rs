@@ -60,6 +60,7 @@ pub struct ParticleState {
 struct LastExchange {
     mapped: MappedParticles,
     beta: Vec<f64>,
+    /// The lagged velocity correction per particle; empty with `interpolation mappingWeights`.
     correction: Vec<Vector3<f64>>,
 }
 
@@ -110,20 +111,35 @@ impl ParticleState {
         Ok(MappedParticles { mapping, void_fraction, bounding })
     }
 
-    /// The lagged velocity correction of `interpolation` (zeros for mappingWeights).
-    fn correction(&self, mapped: &MappedParticles, u: &[Vector3<f64>], u_points: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, BridgeError> {
-        self.mesh_coupling
-            .seen_velocity_correction(mapped, &self.simulation.particles().position, u, u_points)
-            .map_err(bridge("fluid velocity at the particles"))
-    }
-
-    /// The fluid velocity each particle sees: the balanced W U plus the correction.
+    /// The fluid velocity each particle sees, the balanced W U plus `correction` (empty: none).
     fn seen_velocity(&self, mapped: &MappedParticles, u: &[Vector3<f64>], correction: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, BridgeError> {
-        let balanced = self
+        let mut seen = self
             .mesh_coupling
             .fluid_velocity_at_particles(mapped, u)
             .map_err(bridge("fluid velocity at the particles"))?;
-        Ok(balanced.iter().zip(correction).map(|(b, d)| b + d).collect())
+        for (velocity, d) in seen.iter_mut().zip(correction) {
+            *velocity += d;
+        }
+        Ok(seen)
+    }
+
+    /// The new lagged correction of `interpolation` (empty for mappingWeights) and the velocity
+    /// the particles see with it, from one evaluation of the balanced velocity.
+    fn correction_and_seen(
+        &self,
+        mapped: &MappedParticles,
+        u: &[Vector3<f64>],
+        u_points: &[Vector3<f64>],
+    ) -> Result<(Vec<Vector3<f64>>, Vec<Vector3<f64>>), BridgeError> {
+        let mut seen = self.seen_velocity(mapped, u, &[])?;
+        let correction = self
+            .mesh_coupling
+            .seen_velocity_correction(mapped, &self.simulation.particles().position, u, u_points, &seen)
+            .map_err(bridge("fluid velocity at the particles"))?;
+        for (velocity, d) in seen.iter_mut().zip(&correction) {
+            *velocity += d;
+        }
+        Ok((correction, seen))
     }
 
     /// beta of every particle from the mapped eps, the fluid's rho, mu and the velocity the
@@ -251,11 +267,7 @@ impl Coupling {
                 let n = state.simulation.particle_count();
                 if values.len() == n || values.len() == 4 * n {
                     let beta = values[..n].to_vec();
-                    let correction = if values.len() == 4 * n {
-                        values[n..].chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect()
-                    } else {
-                        vec![Vector3::zeros(); n]
-                    };
+                    let correction = values[n..].chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect();
                     let mapped = state.map(&mut 0.0)?;
                     state.last = Some(LastExchange { mapped, beta, correction });
                 }
@@ -352,8 +364,7 @@ impl Coupling {
                 Some(last) if last.beta.len() == n_particles => last,
                 _ => {
                     let mapped = state.map(&mut smoothing_seconds)?;
-                    let correction = state.correction(&mapped, &u, &u_points)?;
-                    let seen = state.seen_velocity(&mapped, &u, &correction)?;
+                    let (correction, seen) = state.correction_and_seen(&mapped, &u, &u_points)?;
                     let beta = state.beta(&mapped, &seen, rho, mu)?;
                     LastExchange { mapped, beta, correction }
                 }
@@ -436,8 +447,7 @@ impl Coupling {
             voidfraction.copy_from_slice(&mapped.void_fraction);
         }
         if forces_on {
-            let correction = state.correction(&mapped, &u, &u_points)?;
-            let seen = state.seen_velocity(&mapped, &u, &correction)?;
+            let (correction, seen) = state.correction_and_seen(&mapped, &u, &u_points)?;
             let beta = state.beta(&mapped, &seen, rho, mu)?;
             if mode == "twoWay" {
                 let fields = state

@@ -108,7 +108,9 @@ impl MeshCoupling {
     }
 
     /// The lagged correction d_i = (I U)_i - (W U)_i that brings the velocity each particle sees
-    /// from the balanced one to the `interpolation` scheme's (m/s; all zero for `MappingWeights`).
+    /// from the balanced one (`balanced`, from [`Self::fluid_velocity_at_particles`]) to the
+    /// `interpolation` scheme's (m/s). Empty for `MappingWeights`: there is nothing to correct,
+    /// and an empty correction adds no explicit drag in [`Self::exchange_fields`].
     /// `point_velocity`: U at the mesh points, needed by `CellPoint` only (else may be empty).
     pub fn seen_velocity_correction(
         &self,
@@ -116,12 +118,12 @@ impl MeshCoupling {
         positions: &[Vector3<f64>],
         fluid_velocity: &[Vector3<f64>],
         point_velocity: &[Vector3<f64>],
+        balanced: &[Vector3<f64>],
     ) -> CouplingResult<Vec<Vector3<f64>>> {
         let scheme = self.settings.interpolation;
         if scheme == InterpolationScheme::MappingWeights {
-            return Ok(vec![Vector3::zeros(); positions.len()]);
+            return Ok(Vec::new());
         }
-        let balanced = self.fluid_velocity_at_particles(mapped, fluid_velocity)?;
         let m = &mapped.mapping;
         let seen = if scheme == InterpolationScheme::CellPoint {
             if point_velocity.len() != self.mesh.points().len() {
@@ -136,7 +138,7 @@ impl MeshCoupling {
         } else {
             interpolate(scheme, &self.mesh, &m.weights, &m.centre_cells, positions, fluid_velocity, Vector3::zeros())?
         };
-        Ok(seen.iter().zip(&balanced).map(|(s, b)| s - b).collect())
+        Ok(seen.iter().zip(balanced).map(|(s, b)| s - b).collect())
     }
 
     /// Ksl, KslUs and the explicit drag of the velocity `correction` (an empty slice: none),
