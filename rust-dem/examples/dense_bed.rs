@@ -20,6 +20,14 @@
 //! `--on-floor` puts the lowest layer on the floor (centres at z = 1.25 mm + k * 2.5 mm) instead of
 //! 1.25 mm above it, so every contact carries load from the first step (the scaling benchmark).
 //!
+//! `--pressed` sets the lattice spacing 1e-8 of a diameter below the diameter (the walls too), so
+//! that every lattice neighbour and every wall is in contact. Without it, whether two side
+//! neighbours at exactly one diameter touch is decided by the rounding of their coordinates,
+//! which grows with the distance from the origin: a bed ten times longer then has a different
+//! number of contacts per particle (measured in session 5: 0.80 and 1.36 pairs within reach per
+//! particle for 10^5 and 10^6 particles), i.e. different work per particle-step. The scaling
+//! benchmark needs the same packing at every size, so it uses `--pressed`.
+//!
 //! Threads: RAYON_NUM_THREADS (rayon's default: one per core). Timing covers the step loop only
 //! (as LIGGGHTS' "Loop time"), not the set-up. Output lines are `key value` for bench/dense-bed.sh.
 
@@ -29,11 +37,15 @@ use nalgebra::Vector3;
 use rust_dem::contact::Material;
 use rust_dem::init::{lattice_fill, AxisBox, Lattice, LatticeFill};
 use rust_dem::integrate::time_step::TimeStepSettings;
+use rust_dem::neighbour::REACH_FLAG_HISTORY;
 use rust_dem::simulation::{DemSettings, Simulation};
 use rust_dem::walls::{Plane, Walls};
 
 const SPACING: f64 = 0.0025;
 const HEIGHT: f64 = 0.40;
+/// Relative compression of the `--pressed` lattice: 2.5e-11 m per contact, far above the rounding
+/// of coordinates up to several metres (1e-15 m) and far below the overlaps under gravity (1e-6 m).
+const PRESSED: f64 = 1e-8;
 
 fn argument(args: &[String], name: &str, default: u64) -> Result<u64, String> {
     match args.iter().position(|a| a == name) {
@@ -73,6 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let nz = argument(&args, "--nz", 48)? as usize;
     let report = argument(&args, "--report", 2000)?.max(1);
     let on_floor = args.iter().any(|a| a == "--on-floor");
+    let spacing = if args.iter().any(|a| a == "--pressed") { SPACING * (1.0 - PRESSED) } else { SPACING };
     let damping = match args.iter().position(|a| a == "--damping") {
         None => "tsuji".to_string(),
         Some(i) => args.get(i + 1).cloned().ok_or("--damping needs tsuji or calibrated")?,
@@ -100,13 +113,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Lattice points (i, j, k) * spacing, i = 1..nx etc.: the region's faces sit a quarter spacing
     // beyond the last sphere surfaces, so exactly those points fit.
-    let z_shift = if on_floor { -0.5 * SPACING } else { 0.0 };
+    let z_shift = if on_floor { -0.5 * spacing } else { 0.0 };
     let region = AxisBox::new(
-        Vector3::new(0.25 * SPACING, 0.25 * SPACING, 0.25 * SPACING + z_shift),
-        Vector3::new((nx as f64 + 0.75) * SPACING, (ny as f64 + 0.75) * SPACING, (nz as f64 + 0.75) * SPACING + z_shift),
+        Vector3::new(0.25 * spacing, 0.25 * spacing, 0.25 * spacing + z_shift),
+        Vector3::new((nx as f64 + 0.75) * spacing, (ny as f64 + 0.75) * spacing, (nz as f64 + 0.75) * spacing + z_shift),
     )?;
     let fill = LatticeFill {
-        origin: Some(Vector3::new(SPACING, SPACING, SPACING + z_shift)),
+        origin: Some(Vector3::new(spacing, spacing, spacing + z_shift)),
+        spacing,
         ..LatticeFill::touching(Lattice::SimpleCubic, SPACING)
     };
     let particles = lattice_fill(&region, &fill)?;
@@ -114,8 +128,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err(format!("lattice gave {} particles, expected {}", particles.len(), nx * ny * nz).into());
     }
 
-    let lx = (nx as f64 + 1.0) * SPACING;
-    let ly = (ny as f64 + 1.0) * SPACING;
+    let lx = (nx as f64 + 1.0) * spacing;
+    let ly = (ny as f64 + 1.0) * spacing;
     let zero = Vector3::zeros();
     let plane = |point: Vector3<f64>, normal: Vector3<f64>| Plane::new(point, normal, zero, 0);
     let walls = Walls {
@@ -162,6 +176,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("seconds_per_particle_step {:.6e}", loop_time / particle_steps);
     println!("memory_bytes_per_particle {:.1}", simulation.memory_bytes_per_particle());
     println!("neighbour_builds {}", simulation.neighbour_builds());
+    // Pairs whose centres were within contact reach at the last step (the work of the pair
+    // kernel), per particle.
+    let within = simulation.neighbour_list().reach_flags.iter().filter(|&&f| f & REACH_FLAG_HISTORY != 0).count();
+    println!("pairs_within_reach_per_particle {:.4}", within as f64 / simulation.particle_count() as f64);
     println!("max_overlap_ratio {:.4e}", simulation.max_overlap_ratio());
     // CRC-32 of every particle's id, position, velocity and angular velocity in id order: two
     // builds that print the same value computed the same bits (used to check that an

@@ -94,16 +94,64 @@ impl DriftReport {
     }
 }
 
+/// The masses and moments of inertia of a range of particles.
+#[derive(Debug, Clone, Copy)]
+pub enum Masses<'a> {
+    /// One mass and moment of inertia per particle.
+    Each {
+        /// Masses, kg.
+        mass: &'a [f64],
+        /// Moments of inertia, kg m^2.
+        inertia: &'a [f64],
+    },
+    /// Every particle has this mass and moment of inertia, bit for bit. The
+    /// kicks then read no mass arrays (16 bytes per particle less to bring from memory in a
+    /// large bed) and divide once per range; `half_dt / m` is the same correctly rounded
+    /// quotient either way, so the bits are those of `Each`.
+    Uniform {
+        /// Mass, kg.
+        mass: f64,
+        /// Moment of inertia, kg m^2.
+        inertia: f64,
+    },
+}
+
+impl<'a> Masses<'a> {
+    /// The masses of the particles from `start` on.
+    fn after(self, start: usize) -> Self {
+        match self {
+            Masses::Each { mass, inertia } => Masses::Each { mass: &mass[start..], inertia: &inertia[start..] },
+            uniform => uniform,
+        }
+    }
+
+    /// True if there is a mass and an inertia for each of `n` particles.
+    pub(super) fn cover(&self, n: usize) -> bool {
+        match self {
+            Masses::Each { mass, inertia } => mass.len() == n && inertia.len() == n,
+            Masses::Uniform { .. } => true,
+        }
+    }
+
+    /// `(half_dt / m, half_dt / I)` of particle `k`.
+    #[inline(always)]
+    fn quotients(&self, half_dt: f64, k: usize) -> (f64, f64) {
+        match *self {
+            Masses::Each { mass, inertia } => two_quotients(half_dt, mass[k], inertia[k]),
+            Masses::Uniform { mass, inertia } => two_quotients(half_dt, mass, inertia),
+        }
+    }
+}
+
 /// Read-only per-particle inputs of [`kick_drift_range`] (all the same length as the range).
+#[derive(Clone, Copy)]
 pub struct DriftInputs<'a> {
     /// Forces of the last evaluation, N.
     pub force: &'a [Vector3<f64>],
     /// Torques of the last evaluation, N m.
     pub torque: &'a [Vector3<f64>],
-    /// Masses, kg.
-    pub mass: &'a [f64],
-    /// Moments of inertia, kg m^2.
-    pub inertia: &'a [f64],
+    /// Masses and moments of inertia.
+    pub masses: Masses<'a>,
     /// Positions of the last neighbour build, m.
     pub reference: &'a [[f32; 3]],
 }
@@ -114,8 +162,7 @@ impl<'a> DriftInputs<'a> {
         DriftInputs {
             force: &self.force[start..],
             torque: &self.torque[start..],
-            mass: &self.mass[start..],
-            inertia: &self.inertia[start..],
+            masses: self.masses.after(start),
             reference: &self.reference[start..],
         }
     }
@@ -171,12 +218,12 @@ pub(super) fn kick_drift_body(
     let dv = gravity * half_dt;
     let mut max_d2 = 0.0f64;
     let mut finite = true;
-    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let DriftInputs { force, torque, masses, reference } = *inputs;
     let n = x.len();
-    let (v, w, force, torque, mass, inertia, reference) =
-        (&mut v[..n], &mut w[..n], &force[..n], &torque[..n], &mass[..n], &inertia[..n], &reference[..n]);
+    assert!(masses.cover(n), "kick and drift: inconsistent slices");
+    let (v, w, force, torque, reference) = (&mut v[..n], &mut w[..n], &force[..n], &torque[..n], &reference[..n]);
     for k in 0..n {
-        let (per_mass, per_inertia) = two_quotients(half_dt, mass[k], inertia[k]);
+        let (per_mass, per_inertia) = masses.quotients(half_dt, k);
         let vi = v[k] + force[k] * per_mass + dv;
         let wi = w[k] + torque[k] * per_inertia;
         v[k] = vi;
@@ -280,12 +327,12 @@ pub(super) fn kick_and_predict_body(
     let mut finite = true;
     let mut max_d2 = 0.0f64;
     let mut next_finite = true;
-    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let DriftInputs { force, torque, masses, reference } = *inputs;
     let n = v.len();
-    let (x, w, force, torque, mass, inertia, reference) =
-        (&x[..n], &mut w[..n], &force[..n], &torque[..n], &mass[..n], &inertia[..n], &reference[..n]);
+    assert!(masses.cover(n), "kick: inconsistent slices");
+    let (x, w, force, torque, reference) = (&x[..n], &mut w[..n], &force[..n], &torque[..n], &reference[..n]);
     for k in 0..n {
-        let (per_mass, per_inertia) = two_quotients(half_dt, mass[k], inertia[k]);
+        let (per_mass, per_inertia) = masses.quotients(half_dt, k);
         let kick_v = force[k] * per_mass;
         let kick_w = torque[k] * per_inertia;
         let vk = v[k] + kick_v + dv;
@@ -320,8 +367,7 @@ pub fn kick_drift(
         let inputs = DriftInputs {
             force: &force[range.clone()],
             torque: &torque[range.clone()],
-            mass: &mass[range.clone()],
-            inertia: &inertia[range.clone()],
+            masses: Masses::Each { mass: &mass[range.clone()], inertia: &inertia[range.clone()] },
             reference: &reference[range],
         };
         kick_drift_range(x, v, w, &inputs, half_dt, dt, gravity)

@@ -20,7 +20,7 @@ use std::arch::x86_64::*;
 
 use nalgebra::Vector3;
 
-use super::verlet::{DriftInputs, DriftReport};
+use super::verlet::{DriftInputs, DriftReport, Masses};
 
 // The flat views below rely on a 3-vector being three contiguous f64.
 const _: () = assert!(std::mem::size_of::<Vector3<f64>>() == 24 && std::mem::align_of::<Vector3<f64>>() == 8);
@@ -84,6 +84,24 @@ unsafe fn largest(m: __m256d, start: f64) -> f64 {
     lanes.iter().fold(start, |a, &b| a.max(b))
 }
 
+/// `(half_dt / m, half_dt / I)` of the four particles from `k`, spread over their components.
+///
+/// # Safety
+/// With [`Masses::Each`], the slices must hold particles `k..k + 4`.
+#[inline(always)]
+unsafe fn quotients(masses: &Masses, half: __m256d, k: usize) -> ([__m256d; 3], [__m256d; 3]) {
+    match *masses {
+        Masses::Each { mass, inertia } => (
+            spread(_mm256_div_pd(half, _mm256_loadu_pd(mass.as_ptr().add(k)))),
+            spread(_mm256_div_pd(half, _mm256_loadu_pd(inertia.as_ptr().add(k)))),
+        ),
+        Masses::Uniform { mass, inertia } => {
+            let (m, i) = (_mm256_div_pd(half, _mm256_set1_pd(mass)), _mm256_div_pd(half, _mm256_set1_pd(inertia)));
+            ([m; 3], [i; 3])
+        }
+    }
+}
+
 /// True if no lane of `sum` is NaN.
 #[inline(always)]
 unsafe fn no_nan(sum: __m256d) -> bool {
@@ -106,9 +124,9 @@ pub(super) unsafe fn kick_drift_four(
     gravity: Vector3<f64>,
 ) -> (DriftReport, usize) {
     let n = x.len();
-    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let DriftInputs { force, torque, masses, reference } = *inputs;
     assert!(
-        [v.len(), w.len(), force.len(), torque.len(), mass.len(), inertia.len(), reference.len()].iter().all(|&l| l == n),
+        [v.len(), w.len(), force.len(), torque.len(), reference.len()].iter().all(|&l| l == n) && masses.cover(n),
         "kick and drift: inconsistent slices"
     );
     let (x, v, w, force, torque, reference) = (flat_mut(x), flat_mut(v), flat_mut(w), flat(force), flat(torque), flat_f32(reference));
@@ -121,8 +139,7 @@ pub(super) unsafe fn kick_drift_four(
     let blocks = n / 4;
     for b in 0..blocks {
         let (k, o) = (4 * b, 12 * b);
-        let per_mass = spread(_mm256_div_pd(half, _mm256_loadu_pd(mass.as_ptr().add(k))));
-        let per_inertia = spread(_mm256_div_pd(half, _mm256_loadu_pd(inertia.as_ptr().add(k))));
+        let (per_mass, per_inertia) = quotients(&masses, half, k);
         let mut squares = [zero; 3];
         for c in 0..3 {
             let at = o + 4 * c;
@@ -163,9 +180,9 @@ pub(super) unsafe fn kick_and_predict_four(
     gravity: Vector3<f64>,
 ) -> (bool, DriftReport, usize) {
     let n = v.len();
-    let DriftInputs { force, torque, mass, inertia, reference } = *inputs;
+    let DriftInputs { force, torque, masses, reference } = *inputs;
     assert!(
-        [x.len(), w.len(), force.len(), torque.len(), mass.len(), inertia.len(), reference.len()].iter().all(|&l| l == n),
+        [x.len(), w.len(), force.len(), torque.len(), reference.len()].iter().all(|&l| l == n) && masses.cover(n),
         "kick: inconsistent slices"
     );
     let (x, v, w, force, torque, reference) = (flat(x), flat_mut(v), flat_mut(w), flat(force), flat(torque), flat_f32(reference));
@@ -179,8 +196,7 @@ pub(super) unsafe fn kick_and_predict_four(
     let blocks = n / 4;
     for b in 0..blocks {
         let (k, o) = (4 * b, 12 * b);
-        let per_mass = spread(_mm256_div_pd(half, _mm256_loadu_pd(mass.as_ptr().add(k))));
-        let per_inertia = spread(_mm256_div_pd(half, _mm256_loadu_pd(inertia.as_ptr().add(k))));
+        let (per_mass, per_inertia) = quotients(&masses, half, k);
         let mut squares = [zero; 3];
         for c in 0..3 {
             let at = o + 4 * c;
@@ -213,7 +229,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    use super::super::verlet::{kick_and_predict_body, kick_drift_body, DriftInputs};
+    use super::super::verlet::{kick_and_predict_body, kick_drift_body, DriftInputs, DriftReport, Masses};
     use super::{kick_and_predict_four, kick_drift_four};
 
     struct State {
@@ -272,14 +288,14 @@ mod tests {
             let (mut x1, mut v1, mut w1) = inputs(&s);
             let (mut x2, mut v2, mut w2) = inputs(&s);
             let drift_inputs =
-                DriftInputs { force: &s.force, torque: &s.torque, mass: &s.mass, inertia: &s.inertia, reference: &s.reference };
+                DriftInputs { force: &s.force, torque: &s.torque, masses: Masses::Each { mass: &s.mass, inertia: &s.inertia }, reference: &s.reference };
             let one = kick_drift_body(&mut x1, &mut v1, &mut w1, &drift_inputs, half_dt, dt, gravity);
             // SAFETY: AVX2 is available (checked above).
             let (four, done) = unsafe { kick_drift_four(&mut x2, &mut v2, &mut w2, &drift_inputs, half_dt, dt, gravity) };
             assert_eq!(done, 4 * (n / 4));
             let rest =
                 kick_drift_body(&mut x2[done..], &mut v2[done..], &mut w2[done..], &drift_inputs.after(done), half_dt, dt, gravity);
-            let both = super::super::verlet::DriftReport::combine(four, rest);
+            let both = DriftReport::combine(four, rest);
             assert_eq!((bits(&x1), bits(&v1), bits(&w1)), (bits(&x2), bits(&v2), bits(&w2)), "kick and drift, n = {n}");
             assert_eq!(one.all_finite, both.all_finite, "finiteness, n = {n}");
             assert_eq!(one.all_finite, case != 1, "finiteness, case {case}");
@@ -296,7 +312,7 @@ mod tests {
                 unsafe { kick_and_predict_four(&x2, &mut v2, &mut w2, &drift_inputs, half_dt, dt, gravity) };
             let (finite_rest, next_rest) =
                 kick_and_predict_body(&x2[done..], &mut v2[done..], &mut w2[done..], &drift_inputs.after(done), half_dt, dt, gravity);
-            let next_both = super::super::verlet::DriftReport::combine(next_four, next_rest);
+            let next_both = DriftReport::combine(next_four, next_rest);
             assert_eq!((bits(&v1), bits(&w1)), (bits(&v2), bits(&w2)), "kick, n = {n}");
             assert_eq!(finite_one, finite_four && finite_rest, "kick finiteness, n = {n}");
             assert_eq!(next_one.all_finite, next_both.all_finite, "predicted finiteness, n = {n}");
@@ -304,5 +320,50 @@ mod tests {
                 assert_eq!(next_one.max_displacement_squared.to_bits(), next_both.max_displacement_squared.to_bits(), "n = {n}");
             }
         }
+    }
+
+    // Reference: the same loops reading equal per-particle masses (Masses::Each). With one mass
+    // and inertia for all (Masses::Uniform), no array is read and the quotient is formed once;
+    // a correctly rounded division gives the same bits, in the four-lane and the one-particle
+    // loops alike.
+    #[test]
+    fn uniform_masses_give_the_per_particle_bits() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let (half_dt, dt, gravity) = (2.5e-6, 5e-6, Vector3::new(0.3, -0.2, -9.81));
+        let n = 45;
+        let mut s = random_state(&mut rng, n);
+        let (m, i) = (2.0497e-5, 0.4 * 2.0497e-5 * 1.5625e-6);
+        s.mass = vec![m; n];
+        s.inertia = vec![i; n];
+        let each = DriftInputs { force: &s.force, torque: &s.torque, masses: Masses::Each { mass: &s.mass, inertia: &s.inertia }, reference: &s.reference };
+        let uniform = DriftInputs { masses: Masses::Uniform { mass: m, inertia: i }, ..each };
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        let drift = |inputs: &DriftInputs, four: bool| {
+            let (mut x, mut v, mut w) = (s.x.clone(), s.v.clone(), s.w.clone());
+            let done = if four {
+                // SAFETY: only called when AVX2 is available.
+                unsafe { kick_drift_four(&mut x, &mut v, &mut w, inputs, half_dt, dt, gravity).1 }
+            } else {
+                0
+            };
+            let report = kick_drift_body(&mut x[done..], &mut v[done..], &mut w[done..], &inputs.after(done), half_dt, dt, gravity);
+            (bits(&x), bits(&v), bits(&w), report.max_displacement_squared.to_bits())
+        };
+        let kick = |inputs: &DriftInputs, four: bool| {
+            let (x, mut v, mut w) = (s.x.clone(), s.v.clone(), s.w.clone());
+            let done = if four {
+                // SAFETY: only called when AVX2 is available.
+                unsafe { kick_and_predict_four(&x, &mut v, &mut w, inputs, half_dt, dt, gravity).2 }
+            } else {
+                0
+            };
+            let (_, next) = kick_and_predict_body(&x[done..], &mut v[done..], &mut w[done..], &inputs.after(done), half_dt, dt, gravity);
+            (bits(&v), bits(&w), next.max_displacement_squared.to_bits())
+        };
+        for four in [false, avx2] {
+            assert!(drift(&each, four) == drift(&uniform, four), "kick and drift, four lanes: {four}");
+            assert!(kick(&each, four) == kick(&uniform, four), "kick, four lanes: {four}");
+        }
+        assert!(drift(&each, false).1 != bits(&s.v), "the kick changed the velocities");
     }
 }

@@ -30,7 +30,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, use_threads, DriftInputs, DriftReport};
+use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, use_threads, DriftInputs, DriftReport, Masses};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -152,6 +152,8 @@ struct TaskContext<'a> {
     chunk_start: &'a [u32],
     mass: &'a [f64],
     inertia: &'a [f64],
+    /// `Some` when every particle has the same radius, mass and inertia.
+    uniform: Option<UniformSpheres>,
     reference: &'a [[f32; 3]],
     /// `(half_dt, gravity)` of the final half kick, if any.
     kick: Option<(f64, Vector3<f64>)>,
@@ -160,6 +162,14 @@ struct TaskContext<'a> {
 }
 
 impl TaskContext<'_> {
+    /// The masses of the particles of `range`.
+    fn masses(&self, range: std::ops::Range<usize>) -> Masses<'_> {
+        match self.uniform {
+            Some(u) => Masses::Uniform { mass: u.mass, inertia: u.inertia },
+            None => Masses::Each { mass: &self.mass[range.clone()], inertia: &self.inertia[range] },
+        }
+    }
+
     fn run(&self, task: ChunkTask) -> TaskResult {
         let mut result = TaskResult::default();
         let range = task.base..task.base + task.force.len();
@@ -167,8 +177,7 @@ impl TaskContext<'_> {
             let drift_inputs = DriftInputs {
                 force: task.force,
                 torque: task.torque,
-                mass: &self.mass[range.clone()],
-                inertia: &self.inertia[range.clone()],
+                masses: self.masses(range.clone()),
                 reference: &self.reference[range.clone()],
             };
             result.drift = kick_drift_range(
@@ -216,8 +225,7 @@ impl TaskContext<'_> {
             let kick_inputs = DriftInputs {
                 force: task.force,
                 torque: task.torque,
-                mass: &self.mass[range.clone()],
-                inertia: &self.inertia[range.clone()],
+                masses: self.masses(range.clone()),
                 reference: &self.reference[range],
             };
             let (finite, next) = kick_and_predict_range(
@@ -673,7 +681,7 @@ impl Simulation {
         }
         let use_candidates = !self.brute_force_walls && self.wall_candidates.matches(&self.walls, self.store.len());
         self.neighbours.refresh_reach_flags(&self.store.id);
-        let uniform = *self.uniform_spheres.get_or_insert_with(|| UniformSpheres::of(&self.store.radius, &self.store.mass));
+        let uniform = *self.uniform_spheres.get_or_insert_with(|| UniformSpheres::of(&self.store.radius, &self.store.mass, &self.store.inertia));
         let gravity = kick.map_or(self.settings.gravity, |k| k.1);
         let ParticleStore {
             position,
@@ -718,6 +726,7 @@ impl Simulation {
             chunk_start: &neighbours.chunk_start,
             mass,
             inertia,
+            uniform,
             reference: &neighbours.reference,
             kick,
             gravity,

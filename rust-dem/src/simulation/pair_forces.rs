@@ -61,21 +61,24 @@ impl OverlapRecord {
     }
 }
 
-/// The radius and mass shared by every particle of a monodisperse simulation.
+/// The radius, mass and moment of inertia shared by every particle of a monodisperse simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UniformSpheres {
     /// Radius, m.
     pub radius: f64,
     /// Mass, kg.
     pub mass: f64,
+    /// Moment of inertia, kg m^2.
+    pub inertia: f64,
 }
 
 impl UniformSpheres {
-    /// The common radius and mass when every particle has the same (bit for bit), else `None`.
-    pub fn of(radius: &[f64], mass: &[f64]) -> Option<Self> {
-        let (&r, &m) = (radius.first()?, mass.first()?);
+    /// The common radius, mass and inertia when every particle has the same (bit for bit), else
+    /// `None`.
+    pub fn of(radius: &[f64], mass: &[f64], inertia: &[f64]) -> Option<Self> {
+        let (&r, &m, &i) = (radius.first()?, mass.first()?, inertia.first()?);
         let same = |values: &[f64], first: f64| values.iter().all(|v| v.to_bits() == first.to_bits());
-        (same(radius, r) && same(mass, m)).then_some(Self { radius: r, mass: m })
+        (same(radius, r) && same(mass, m) && same(inertia, i)).then_some(Self { radius: r, mass: m, inertia: i })
     }
 }
 

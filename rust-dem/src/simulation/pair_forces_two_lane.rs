@@ -979,7 +979,7 @@ mod tests {
             .map(|k| if k % 3 == 0 { Vector3::zeros() } else { Vector3::new(rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5), rng.gen_range(-1e-5..1e-5)) })
             .collect();
         let particles = ParticleView { radius: &radius, mass: &mass, inertia: &inertia, id: &id, material: &material };
-        let uniform = UniformSpheres::of(&radius, &mass);
+        let uniform = UniformSpheres::of(&radius, &mass, &inertia);
         assert_eq!(uniform.is_some(), equal);
         let mut owner = Vec::new();
         crate::neighbour::owners_from_offsets(&offsets, &mut owner);
