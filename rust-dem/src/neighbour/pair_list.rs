@@ -26,8 +26,10 @@ use super::cell_grid::CellGrid;
 use crate::particles::{invert_permutation, ParticleStore};
 
 /// Target number of particles per chunk of the parallel force pass (fixed, so results do not
-/// depend on the number of threads).
-const PARTICLES_PER_CHUNK: usize = 1024;
+/// depend on the number of threads). The threads' blocks move by two chunks when they balance
+/// (simulation/chunk_blocks.rs), so smaller chunks balance finer; 512 is about one cell slab of
+/// the 31,152-bead dense bed (measured in session 5: the same one-thread speed as 1024).
+const PARTICLES_PER_CHUNK: usize = 512;
 
 /// Neighbour lists, contact history, and the state of the skin criterion.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]

@@ -8,13 +8,13 @@
 //! this step's drift triggers no rebuild (it computes exactly what the drift will find), the
 //! drift runs inside the force pass, chunk by chunk, instead of in a pass of its own.
 //!
-//! Parallel force pass without atomics: phase 0 runs the even chunks, phase 1 the odd ones; a
-//! task owns (as disjoint `&mut` slices, so the compiler checks it) the position, force, torque
-//! and velocity entries of its chunk and the next one, which hold every partner of its pairs
-//! (see [`crate::neighbour`]). The split depends only on the particles, never on the thread
-//! count. Forces are summed in an order fixed by the storage order and the chunking (each
-//! even task before its odd neighbours), so a run gives the same bits with any number of
-//! threads, from run to run, and with or without the fused drift.
+//! Parallel force pass without atomics: a task owns (as disjoint `&mut` slices, so the compiler
+//! checks it) the position, force, torque and velocity entries of its chunk and the next one,
+//! which hold every partner of its pairs (see [`crate::neighbour`]); the chunks depend only on
+//! the particles, never on the thread count. Each thread sweeps a block of consecutive chunks
+//! ([`super::chunk_blocks`]). Forces are summed in an order fixed by the storage order and the
+//! chunking (each even task before its odd neighbours), so a run gives the same bits with any
+//! number of threads, from run to run, and with or without the fused drift.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
+use super::chunk_blocks::{block_order, first_stage_len, BlockBalance, ChunkArrays, ChunkTask, PassLayout};
 use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
@@ -30,7 +31,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, use_threads, DriftInputs, DriftReport, Masses};
+use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, DriftInputs, DriftReport, Masses};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -76,6 +77,9 @@ pub struct Simulation {
     /// every mutable access to the particles).
     #[serde(skip)]
     pub(crate) uniform_spheres: Option<Option<UniformSpheres>>,
+    /// The blocks of chunks the threads run, balanced from their measured times.
+    #[serde(skip)]
+    balance: BlockBalance,
 }
 
 /// Wall-clock time spent in each stage of the step loop since the simulation was built, s.
@@ -87,34 +91,6 @@ pub struct StageTimes {
     pub neighbour_search: f64,
     /// Particle-particle and particle-wall forces.
     pub forces: f64,
-}
-
-/// One chunk task of the force pass: a chunk and the data it may write (its own chunk and the
-/// next one; all slices start at particle `base`).
-struct ChunkTask<'a> {
-    chunk: usize,
-    /// Only the final half kick of chunk 0 (which no odd task covers).
-    kick_only: bool,
-    /// First half kick and drift of the range before its forces (even tasks of a fused step).
-    drift: bool,
-    /// Set the range's force/torque to the external values (or zero) first (even tasks; their
-    /// ranges cover every particle exactly once).
-    reset: bool,
-    /// Final half kick of the range after its forces (odd tasks).
-    kick: bool,
-    base: usize,
-    position: &'a mut [Vector3<f64>],
-    velocity: &'a mut [Vector3<f64>],
-    angular_velocity: &'a mut [Vector3<f64>],
-    force: &'a mut [Vector3<f64>],
-    torque: &'a mut [Vector3<f64>],
-    tangential: &'a mut [Vector3<f64>],
-    rolling: &'a mut [Vector3<f64>],
-    reach_flags: &'a mut [u8],
-    wall_old: &'a [WallHistoryEntry],
-    wall_new: &'a mut Vec<WallHistoryEntry>,
-    external_force: &'a [Vector3<f64>],
-    external_torque: &'a [Vector3<f64>],
 }
 
 /// What the tasks of a force pass found, combined in an order-independent way.
@@ -244,149 +220,56 @@ impl TaskContext<'_> {
     }
 }
 
-/// Runs the tasks of one phase (in parallel when the pool has several threads).
-fn run_tasks(context: &TaskContext, tasks: Vec<ChunkTask>) -> TaskResult {
-    #[cfg(feature = "parallel")]
-    if use_threads() {
-        return tasks.into_par_iter().map(|t| context.run(t)).reduce(TaskResult::default, TaskResult::combine);
+/// Runs the force pass: with one block (`bounds` = `[0, chunks]`) every task on this thread
+/// in the block's order; with more, the two stages of [`super::chunk_blocks`], the blocks of
+/// each stage in parallel.
+fn run_blocks(context: &TaskContext, layout: &PassLayout, mut all: ChunkArrays, bounds: &[usize], seconds: &mut [f64]) -> TaskResult {
+    let chunks = *bounds.last().expect("block bounds end with the chunk count");
+    let orders: Vec<Vec<(usize, bool)>> = bounds.windows(2).map(|w| block_order(w[0], w[1])).collect();
+    if orders.len() == 1 {
+        return run_order(context, layout, &mut all, &orders[0]);
     }
-    tasks.into_iter().map(|t| context.run(t)).fold(TaskResult::default(), TaskResult::combine)
+    let lows = &bounds[..bounds.len() - 1];
+    // Stage 1: chunks lo and lo + 1 of each block; stage 2: lo + 1 up to the next block's lo.
+    let stage_one_cuts: Vec<usize> = lows.iter().flat_map(|&lo| [lo, lo + 2]).filter(|&c| c > 0 && c < chunks).collect();
+    let mut cuts = stage_one_cuts;
+    cuts.dedup();
+    let pieces = all.reborrow().split_at_chunks(&cuts, layout);
+    let stage_one = pieces
+        .into_iter()
+        .filter_map(|piece| lows.iter().position(|&lo| lo == piece.first).map(|b| (b, piece, &orders[b][..first_stage_len(lows[b])])))
+        .collect();
+    let first = run_pieces(context, layout, stage_one, seconds);
+    let cuts: Vec<usize> = lows.iter().map(|&lo| lo + 1).filter(|&c| c < chunks).collect();
+    let pieces = all.split_at_chunks(&cuts, layout);
+    let stage_two = pieces
+        .into_iter()
+        .filter_map(|piece| lows.iter().position(|&lo| lo + 1 == piece.first).map(|b| (b, piece, &orders[b][first_stage_len(lows[b])..])))
+        .collect();
+    first.combine(run_pieces(context, layout, stage_two, seconds))
 }
 
-/// Splits the mutable arrays into the tasks of `phase` (0: even chunks, 1: odd chunks and the
-/// kick of chunk 0) as disjoint slices, so the compiler checks that no two tasks of a phase
-/// write the same particle.
-#[allow(clippy::too_many_arguments)]
-fn split_tasks<'a>(
-    phase: usize,
-    chunk_start: &[u32],
-    offsets: &[u32],
-    drift: bool,
-    position: &'a mut [Vector3<f64>],
-    velocity: &'a mut [Vector3<f64>],
-    angular_velocity: &'a mut [Vector3<f64>],
-    force: &'a mut [Vector3<f64>],
-    torque: &'a mut [Vector3<f64>],
-    tangential: &'a mut [Vector3<f64>],
-    rolling: &'a mut [Vector3<f64>],
-    reach_flags: &'a mut [u8],
-    wall_history: &'a [Vec<WallHistoryEntry>],
-    wall_history_next: &'a mut [Vec<WallHistoryEntry>],
-    unused_wall_history: &'a mut Vec<WallHistoryEntry>,
-    external_force: &'a [Vector3<f64>],
-    external_torque: &'a [Vector3<f64>],
-) -> Vec<ChunkTask<'a>> {
-    let chunks = chunk_start.len() - 1;
-    let mut tasks: Vec<ChunkTask> = Vec::with_capacity(chunks / 2 + 2);
-    let mut position_rest = position;
-    let mut force_rest = force;
-    let mut torque_rest = torque;
-    let mut velocity_rest = velocity;
-    let mut angular_rest = angular_velocity;
-    let mut consumed = 0usize;
-    if phase == 1 {
-        // Chunk 0 is complete after phase 0; give it its own kick-only task.
-        let end = chunk_start[1] as usize;
-        let (x, rest) = position_rest.split_at_mut(end);
-        position_rest = rest;
-        let (f, rest) = force_rest.split_at_mut(end);
-        force_rest = rest;
-        let (t, rest) = torque_rest.split_at_mut(end);
-        torque_rest = rest;
-        let (v, rest) = velocity_rest.split_at_mut(end);
-        velocity_rest = rest;
-        let (w, rest) = angular_rest.split_at_mut(end);
-        angular_rest = rest;
-        consumed = end;
-        tasks.push(ChunkTask {
-            chunk: 0,
-            kick_only: true,
-            drift: false,
-            reset: false,
-            kick: true,
-            base: 0,
-            position: x,
-            velocity: v,
-            angular_velocity: w,
-            force: f,
-            torque: t,
-            tangential: &mut [],
-            rolling: &mut [],
-            reach_flags: &mut [],
-            wall_old: &[],
-            wall_new: unused_wall_history,
-            external_force: &[],
-            external_torque: &[],
-        });
-    }
-    let keep_rolling = !rolling.is_empty();
-    let mut tangential_rest = tangential;
-    let mut rolling_rest = rolling;
-    let mut flags_rest = reach_flags;
-    let mut consumed_pairs = 0usize;
-    let mut wall_new_iter = wall_history_next.iter_mut().enumerate().skip(phase);
-    for chunk in (phase..chunks).step_by(2) {
-        let start = chunk_start[chunk] as usize;
-        let end = chunk_start[(chunk + 2).min(chunks)] as usize;
-        let take = |rest: &mut &'a mut [Vector3<f64>]| -> &'a mut [Vector3<f64>] {
-            let (_, after) = std::mem::take(rest).split_at_mut(start - consumed);
-            let (mine, after) = after.split_at_mut(end - start);
-            *rest = after;
-            mine
-        };
-        let x = take(&mut position_rest);
-        let f = take(&mut force_rest);
-        let t = take(&mut torque_rest);
-        let v = take(&mut velocity_rest);
-        let w = take(&mut angular_rest);
-        consumed = end;
-        let pair_start = offsets[start] as usize;
-        let pair_end = offsets[chunk_start[chunk + 1] as usize] as usize;
-        let (_, rest) = std::mem::take(&mut tangential_rest).split_at_mut(pair_start - consumed_pairs);
-        let (tg, rest) = rest.split_at_mut(pair_end - pair_start);
-        tangential_rest = rest;
-        let (_, rest) = std::mem::take(&mut flags_rest).split_at_mut(pair_start - consumed_pairs);
-        let (fl, rest) = rest.split_at_mut(pair_end - pair_start);
-        flags_rest = rest;
-        let rl = if keep_rolling {
-            let (_, rest) = std::mem::take(&mut rolling_rest).split_at_mut(pair_start - consumed_pairs);
-            let (rl, rest) = rest.split_at_mut(pair_end - pair_start);
-            rolling_rest = rest;
-            rl
-        } else {
-            &mut []
-        };
-        consumed_pairs = pair_end;
-        let wall_new = loop {
-            match wall_new_iter.next() {
-                Some((c, v)) if c == chunk => break v,
-                Some(_) => continue,
-                None => unreachable!("one wall history list per chunk"),
-            }
-        };
-        let even = phase == 0;
-        tasks.push(ChunkTask {
-            chunk,
-            kick_only: false,
-            drift: drift && even,
-            reset: even,
-            kick: !even,
-            base: start,
-            position: x,
-            velocity: v,
-            angular_velocity: w,
-            force: f,
-            torque: t,
-            tangential: tg,
-            rolling: rl,
-            reach_flags: fl,
-            wall_old: &wall_history[chunk],
-            wall_new,
-            external_force: external_range(external_force, even, start..end),
-            external_torque: external_range(external_torque, even, start..end),
-        });
-    }
-    tasks
+/// Runs `order` on the arrays of one piece of a block, one task after the other.
+fn run_order(context: &TaskContext, layout: &PassLayout, piece: &mut ChunkArrays, order: &[(usize, bool)]) -> TaskResult {
+    order.iter().fold(TaskResult::default(), |total, &(chunk, kick_only)| total.combine(context.run(piece.task(chunk, kick_only, layout))))
+}
+
+/// Runs each piece's order, the pieces (`(block, arrays, order)`) in parallel (they hold
+/// disjoint chunks); adds each piece's wall-clock time to its block's `seconds`.
+fn run_pieces(context: &TaskContext, layout: &PassLayout, pieces: Vec<(usize, ChunkArrays, &[(usize, bool)])>, seconds: &mut [f64]) -> TaskResult {
+    let timed = |(block, mut piece, order): (usize, ChunkArrays, &[(usize, bool)])| {
+        let clock = std::time::Instant::now();
+        let result = run_order(context, layout, &mut piece, order);
+        (block, clock.elapsed().as_secs_f64(), result)
+    };
+    #[cfg(feature = "parallel")]
+    let done: Vec<(usize, f64, TaskResult)> = pieces.into_par_iter().map(timed).collect();
+    #[cfg(not(feature = "parallel"))]
+    let done: Vec<(usize, f64, TaskResult)> = pieces.into_iter().map(timed).collect();
+    done.into_iter().fold(TaskResult::default(), |total, (block, time, result)| {
+        seconds[block] += time;
+        total.combine(result)
+    })
 }
 
 impl Simulation {
@@ -468,6 +351,7 @@ impl Simulation {
             next_drift: None,
             stage_times: StageTimes::default(),
             uniform_spheres: None,
+            balance: BlockBalance::default(),
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
@@ -666,14 +550,8 @@ impl Simulation {
     /// trigger a rebuild: see [`Self::step`]) runs just before the chunk's forces. Returns false
     /// if a kicked velocity is not finite.
     ///
-    /// Order of the chunk tasks. Task `c` evaluates the pairs owned by chunk `c` and writes the
-    /// forces of chunks `c` and `c + 1`; the even tasks reset their two chunks' forces first,
-    /// the odd ones apply the final kick to their two chunks (chunk 0 has a kick of its own
-    /// after task 0). Every even task runs before its odd neighbours, so each force is summed
-    /// in the same order (even task, then odd task) whatever the schedule. With threads: all
-    /// even tasks in parallel, then all odd ones. On one thread: 0, (2, 1), (4, 3), ... so that
-    /// a chunk's data is still in cache when its second task runs (one sweep over memory per
-    /// step instead of two, plus the drift's); the bits are the same.
+    /// The tasks and their order: [`super::chunk_blocks`] (one block per thread, each swept
+    /// once; the same bits with any number of threads).
     fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>, drift: bool) -> bool {
         if !self.brute_force_walls && !self.wall_candidates.matches(&self.walls, self.store.len()) {
             let s = &self.store;
@@ -732,81 +610,32 @@ impl Simulation {
             gravity,
             dt: self.dt,
         };
-        let chunk_start = &neighbours.chunk_start;
-        let chunks = chunk_start.len() - 1;
-        let offsets = &neighbours.offsets;
-        let keep_rolling = !neighbours.rolling.is_empty();
-        let mut total = TaskResult::default();
-        let mut unused_wall_history = Vec::new();
-        let serial = !use_threads();
-        if serial {
-            // One thread: the tasks one after the other in the cache-friendly order, each
-            // borrowing its slices for its own run.
-            let range_of = |c: usize| chunk_start[c] as usize..chunk_start[(c + 2).min(chunks)] as usize;
-            let pairs_of = |c: usize| offsets[chunk_start[c] as usize] as usize..offsets[chunk_start[c + 1] as usize] as usize;
-            let mut order = Vec::with_capacity(chunks + 1);
-            for c in (0..chunks).step_by(2) {
-                order.push((c, false));
-                order.push(if c == 0 { (0, true) } else { (c - 1, false) });
-            }
-            if chunks % 2 == 0 {
-                order.push((chunks - 1, false));
-            }
-            for (chunk, kick_only) in order {
-                let even = chunk % 2 == 0 && !kick_only;
-                let range = if kick_only { 0..chunk_start[1] as usize } else { range_of(chunk) };
-                let pairs = if kick_only { 0..0 } else { pairs_of(chunk) };
-                let (wall_old, wall_new) = if kick_only {
-                    (&[] as &[WallHistoryEntry], &mut unused_wall_history)
-                } else {
-                    (&self.wall_history[chunk][..], &mut self.wall_history_next[chunk])
-                };
-                let task = ChunkTask {
-                    chunk,
-                    kick_only,
-                    drift: drift && even,
-                    reset: even,
-                    kick: !even,
-                    base: range.start,
-                    position: &mut position[range.clone()],
-                    velocity: &mut velocity[range.clone()],
-                    angular_velocity: &mut angular_velocity[range.clone()],
-                    force: &mut force[range.clone()],
-                    torque: &mut torque[range.clone()],
-                    tangential: &mut neighbours.tangential[pairs.clone()],
-                    rolling: if keep_rolling { &mut neighbours.rolling[pairs.clone()] } else { &mut [] },
-                    reach_flags: &mut neighbours.reach_flags[pairs],
-                    wall_old,
-                    wall_new,
-                    external_force: external_range(external_force, even, range.clone()),
-                    external_torque: external_range(external_torque, even, range.clone()),
-                };
-                total = total.combine(context.run(task));
-            }
-        } else {
-            for phase in 0..2 {
-                let tasks = split_tasks(
-                    phase,
-                    chunk_start,
-                    offsets,
-                    drift,
-                    position,
-                    velocity,
-                    angular_velocity,
-                    force,
-                    torque,
-                    &mut neighbours.tangential,
-                    &mut neighbours.rolling,
-                    &mut neighbours.reach_flags,
-                    &self.wall_history,
-                    &mut self.wall_history_next,
-                    &mut unused_wall_history,
-                    external_force,
-                    external_torque,
-                );
-                total = total.combine(run_tasks(&context, tasks));
-            }
-        }
+        let layout = PassLayout {
+            chunk_start: &neighbours.chunk_start,
+            offsets: &neighbours.offsets,
+            drift,
+            wall_history: &self.wall_history,
+            external_force,
+            external_torque,
+        };
+        let chunks = neighbours.chunk_start.len() - 1;
+        let all = ChunkArrays {
+            first: 0,
+            end: chunks,
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            tangential: &mut neighbours.tangential,
+            rolling: &mut neighbours.rolling,
+            reach_flags: &mut neighbours.reach_flags,
+            wall_new: &mut self.wall_history_next,
+        };
+        let bounds = self.balance.bounds(&neighbours.chunk_start, thread_count()).to_vec();
+        let mut block_seconds = vec![0.0; bounds.len() - 1];
+        let total = run_blocks(&context, &layout, all, &bounds, &mut block_seconds);
+        self.balance.record(&block_seconds);
         std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);
         self.last_overlap = total.record;
         self.next_drift = if kick.is_some() { Some(total.next_drift) } else { None };
@@ -912,12 +741,15 @@ impl Simulation {
     }
 }
 
-/// The external forces or torques of `range` for a task that resets forces (`reset`), else none.
-fn external_range(values: &[Vector3<f64>], reset: bool, range: std::ops::Range<usize>) -> &[Vector3<f64>] {
-    if reset && !values.is_empty() {
-        &values[range]
-    } else {
-        &[]
+/// Threads of the current rayon pool (1 without the `parallel` feature).
+fn thread_count() -> usize {
+    #[cfg(feature = "parallel")]
+    {
+        rayon::current_num_threads()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        1
     }
 }
 
