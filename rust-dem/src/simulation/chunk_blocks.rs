@@ -21,8 +21,53 @@ use nalgebra::Vector3;
 
 use super::wall_forces::WallHistoryEntry;
 
+/// The particle and pair arrays a task or a block writes (particle entries from its first
+/// particle, pair entries from its first pair).
+pub(super) struct PassSlices<'a> {
+    pub position: &'a mut [Vector3<f64>],
+    pub velocity: &'a mut [Vector3<f64>],
+    pub angular_velocity: &'a mut [Vector3<f64>],
+    pub force: &'a mut [Vector3<f64>],
+    pub torque: &'a mut [Vector3<f64>],
+    pub tangential: &'a mut [Vector3<f64>],
+    /// Empty when no rolling history is kept.
+    pub rolling: &'a mut [Vector3<f64>],
+    pub reach_flags: &'a mut [u8],
+}
+
+impl PassSlices<'_> {
+    /// The entries `particles` and `pairs` (relative to these slices), borrowed.
+    fn range(&mut self, particles: std::ops::Range<usize>, pairs: std::ops::Range<usize>) -> PassSlices<'_> {
+        PassSlices {
+            position: &mut self.position[particles.clone()],
+            velocity: &mut self.velocity[particles.clone()],
+            angular_velocity: &mut self.angular_velocity[particles.clone()],
+            force: &mut self.force[particles.clone()],
+            torque: &mut self.torque[particles],
+            tangential: &mut self.tangential[pairs.clone()],
+            rolling: if self.rolling.is_empty() { &mut [] } else { &mut self.rolling[pairs.clone()] },
+            reach_flags: &mut self.reach_flags[pairs],
+        }
+    }
+
+    /// The first `particles` and `pairs` entries, and the rest.
+    fn split_at(self, particles: usize, pairs: usize) -> (Self, Self) {
+        let (x0, x1) = self.position.split_at_mut(particles);
+        let (v0, v1) = self.velocity.split_at_mut(particles);
+        let (w0, w1) = self.angular_velocity.split_at_mut(particles);
+        let (f0, f1) = self.force.split_at_mut(particles);
+        let (t0, t1) = self.torque.split_at_mut(particles);
+        let (g0, g1) = self.tangential.split_at_mut(pairs);
+        let (r0, r1) = if self.rolling.is_empty() { (&mut [][..], &mut [][..]) } else { self.rolling.split_at_mut(pairs) };
+        let (l0, l1) = self.reach_flags.split_at_mut(pairs);
+        let before = PassSlices { position: x0, velocity: v0, angular_velocity: w0, force: f0, torque: t0, tangential: g0, rolling: r0, reach_flags: l0 };
+        let after = PassSlices { position: x1, velocity: v1, angular_velocity: w1, force: f1, torque: t1, tangential: g1, rolling: r1, reach_flags: l1 };
+        (before, after)
+    }
+}
+
 /// One chunk task of the force pass: a chunk and the data it may write (its own chunk and the
-/// next one; all slices start at particle `base`).
+/// next one; particle slices start at particle `base`).
 pub(super) struct ChunkTask<'a> {
     pub chunk: usize,
     /// Only the final half kick of chunk 0 (which no odd task covers).
@@ -35,14 +80,7 @@ pub(super) struct ChunkTask<'a> {
     /// Final half kick of the range after its forces (odd tasks).
     pub kick: bool,
     pub base: usize,
-    pub position: &'a mut [Vector3<f64>],
-    pub velocity: &'a mut [Vector3<f64>],
-    pub angular_velocity: &'a mut [Vector3<f64>],
-    pub force: &'a mut [Vector3<f64>],
-    pub torque: &'a mut [Vector3<f64>],
-    pub tangential: &'a mut [Vector3<f64>],
-    pub rolling: &'a mut [Vector3<f64>],
-    pub reach_flags: &'a mut [u8],
+    pub slices: PassSlices<'a>,
     pub wall_old: &'a [WallHistoryEntry],
     pub wall_new: &'a mut Vec<WallHistoryEntry>,
     pub external_force: &'a [Vector3<f64>],
@@ -85,34 +123,15 @@ impl PassLayout<'_> {
 pub(super) struct ChunkArrays<'a> {
     pub first: usize,
     pub end: usize,
-    pub position: &'a mut [Vector3<f64>],
-    pub velocity: &'a mut [Vector3<f64>],
-    pub angular_velocity: &'a mut [Vector3<f64>],
-    pub force: &'a mut [Vector3<f64>],
-    pub torque: &'a mut [Vector3<f64>],
-    pub tangential: &'a mut [Vector3<f64>],
-    /// Empty when no rolling history is kept.
-    pub rolling: &'a mut [Vector3<f64>],
-    pub reach_flags: &'a mut [u8],
+    pub slices: PassSlices<'a>,
     pub wall_new: &'a mut [Vec<WallHistoryEntry>],
 }
 
 impl<'a> ChunkArrays<'a> {
     /// The same arrays, borrowed for a shorter time (to split them once per stage).
     pub fn reborrow(&mut self) -> ChunkArrays<'_> {
-        ChunkArrays {
-            first: self.first,
-            end: self.end,
-            position: self.position,
-            velocity: self.velocity,
-            angular_velocity: self.angular_velocity,
-            force: self.force,
-            torque: self.torque,
-            tangential: self.tangential,
-            rolling: self.rolling,
-            reach_flags: self.reach_flags,
-            wall_new: self.wall_new,
-        }
+        let (particles, pairs) = (self.slices.position.len(), self.slices.tangential.len());
+        ChunkArrays { first: self.first, end: self.end, slices: self.slices.range(0..particles, 0..pairs), wall_new: self.wall_new }
     }
 
     /// Splits off the chunks from `at` on (`first <= at <= end`).
@@ -120,42 +139,9 @@ impl<'a> ChunkArrays<'a> {
         assert!(self.first <= at && at <= self.end, "chunk split outside the block");
         let particles = layout.particle(at) - layout.particle(self.first);
         let pairs = layout.pair(at) - layout.pair(self.first);
-        let (x0, x1) = self.position.split_at_mut(particles);
-        let (v0, v1) = self.velocity.split_at_mut(particles);
-        let (w0, w1) = self.angular_velocity.split_at_mut(particles);
-        let (f0, f1) = self.force.split_at_mut(particles);
-        let (t0, t1) = self.torque.split_at_mut(particles);
-        let (g0, g1) = self.tangential.split_at_mut(pairs);
-        let (r0, r1) = if self.rolling.is_empty() { (&mut [][..], &mut [][..]) } else { self.rolling.split_at_mut(pairs) };
-        let (l0, l1) = self.reach_flags.split_at_mut(pairs);
+        let (s0, s1) = self.slices.split_at(particles, pairs);
         let (h0, h1) = self.wall_new.split_at_mut(at - self.first);
-        let before = ChunkArrays {
-            first: self.first,
-            end: at,
-            position: x0,
-            velocity: v0,
-            angular_velocity: w0,
-            force: f0,
-            torque: t0,
-            tangential: g0,
-            rolling: r0,
-            reach_flags: l0,
-            wall_new: h0,
-        };
-        let after = ChunkArrays {
-            first: at,
-            end: self.end,
-            position: x1,
-            velocity: v1,
-            angular_velocity: w1,
-            force: f1,
-            torque: t1,
-            tangential: g1,
-            rolling: r1,
-            reach_flags: l1,
-            wall_new: h1,
-        };
-        (before, after)
+        (ChunkArrays { first: self.first, end: at, slices: s0, wall_new: h0 }, ChunkArrays { first: at, end: self.end, slices: s1, wall_new: h1 })
     }
 
     /// Splits at each of `cuts` (increasing, within the block): `cuts.len() + 1` pieces.
@@ -181,7 +167,6 @@ impl<'a> ChunkArrays<'a> {
         let local = particles.start - p0..particles.end - p0;
         let local_pairs = pairs.start - q0..pairs.end - q0;
         let even = chunk % 2 == 0 && !kick_only;
-        let rolling = if self.rolling.is_empty() { &mut [][..] } else { &mut self.rolling[local_pairs.clone()] };
         let external = |values: &'b [Vector3<f64>]| if even && !values.is_empty() { &values[particles.clone()] } else { &[][..] };
         ChunkTask {
             chunk,
@@ -190,14 +175,7 @@ impl<'a> ChunkArrays<'a> {
             reset: even,
             kick: !even,
             base: particles.start,
-            position: &mut self.position[local.clone()],
-            velocity: &mut self.velocity[local.clone()],
-            angular_velocity: &mut self.angular_velocity[local.clone()],
-            force: &mut self.force[local.clone()],
-            torque: &mut self.torque[local],
-            tangential: &mut self.tangential[local_pairs.clone()],
-            rolling,
-            reach_flags: &mut self.reach_flags[local_pairs],
+            slices: self.slices.range(local, local_pairs),
             wall_old: if kick_only { &[] } else { &layout.wall_history[chunk] },
             // A kick-only task runs no wall pass; chunk 0's own list stands in.
             wall_new: &mut self.wall_new[chunk - self.first],

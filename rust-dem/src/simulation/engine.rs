@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
-use super::chunk_blocks::{block_order, first_stage_len, BlockBalance, ChunkArrays, ChunkTask, PassLayout};
+use super::chunk_blocks::{block_order, first_stage_len, BlockBalance, ChunkArrays, ChunkTask, PassLayout, PassSlices};
 use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
@@ -147,19 +147,21 @@ impl TaskContext<'_> {
     }
 
     fn run(&self, task: ChunkTask) -> TaskResult {
+        let ChunkTask { slices, .. } = task;
+        let PassSlices { position, velocity, angular_velocity, force, torque, tangential, rolling, reach_flags } = slices;
         let mut result = TaskResult::default();
-        let range = task.base..task.base + task.force.len();
+        let range = task.base..task.base + force.len();
         if task.drift {
             let drift_inputs = DriftInputs {
-                force: task.force,
-                torque: task.torque,
+                force,
+                torque,
                 masses: self.masses(range.clone()),
                 reference: &self.reference[range.clone()],
             };
             result.drift = kick_drift_range(
-                task.position,
-                task.velocity,
-                task.angular_velocity,
+                position,
+                velocity,
+                angular_velocity,
                 &drift_inputs,
                 0.5 * self.dt,
                 self.dt,
@@ -168,30 +170,30 @@ impl TaskContext<'_> {
         }
         if !task.kick_only {
             if task.reset {
-                reset_forces(task.force, task.external_force);
-                reset_forces(task.torque, task.external_torque);
+                reset_forces(force, task.external_force);
+                reset_forces(torque, task.external_torque);
             }
             let owners = self.chunk_start[task.chunk] as usize..self.chunk_start[task.chunk + 1] as usize;
             let pairs = self.pair_pass.run(
                 owners.clone(),
                 task.base,
-                task.position,
-                task.velocity,
-                task.angular_velocity,
-                task.force,
-                task.torque,
-                task.tangential,
-                task.rolling,
-                task.reach_flags,
+                position,
+                velocity,
+                angular_velocity,
+                force,
+                torque,
+                tangential,
+                rolling,
+                reach_flags,
             );
             let walls = self.wall_pass.run(
                 owners,
                 task.base,
-                task.position,
-                task.velocity,
-                task.angular_velocity,
-                task.force,
-                task.torque,
+                position,
+                velocity,
+                angular_velocity,
+                force,
+                torque,
                 task.wall_old,
                 task.wall_new,
             );
@@ -199,15 +201,15 @@ impl TaskContext<'_> {
         }
         if let (true, Some((half_dt, gravity))) = (task.kick || task.kick_only, self.kick) {
             let kick_inputs = DriftInputs {
-                force: task.force,
-                torque: task.torque,
+                force,
+                torque,
                 masses: self.masses(range.clone()),
                 reference: &self.reference[range],
             };
             let (finite, next) = kick_and_predict_range(
-                task.position,
-                task.velocity,
-                task.angular_velocity,
+                position,
+                velocity,
+                angular_velocity,
                 &kick_inputs,
                 half_dt,
                 self.dt,
@@ -254,10 +256,13 @@ fn run_order(context: &TaskContext, layout: &PassLayout, piece: &mut ChunkArrays
     order.iter().fold(TaskResult::default(), |total, &(chunk, kick_only)| total.combine(context.run(piece.task(chunk, kick_only, layout))))
 }
 
-/// Runs each piece's order, the pieces (`(block, arrays, order)`) in parallel (they hold
+/// A piece of a block for one stage: the block's index, its arrays and its tasks.
+type Piece<'a, 'o> = (usize, ChunkArrays<'a>, &'o [(usize, bool)]);
+
+/// Runs each piece's order, the pieces in parallel (they hold
 /// disjoint chunks); adds each piece's wall-clock time to its block's `seconds`.
-fn run_pieces(context: &TaskContext, layout: &PassLayout, pieces: Vec<(usize, ChunkArrays, &[(usize, bool)])>, seconds: &mut [f64]) -> TaskResult {
-    let timed = |(block, mut piece, order): (usize, ChunkArrays, &[(usize, bool)])| {
+fn run_pieces(context: &TaskContext, layout: &PassLayout, pieces: Vec<Piece>, seconds: &mut [f64]) -> TaskResult {
+    let timed = |(block, mut piece, order): Piece| {
         let clock = std::time::Instant::now();
         let result = run_order(context, layout, &mut piece, order);
         (block, clock.elapsed().as_secs_f64(), result)
@@ -619,9 +624,7 @@ impl Simulation {
             external_torque,
         };
         let chunks = neighbours.chunk_start.len() - 1;
-        let all = ChunkArrays {
-            first: 0,
-            end: chunks,
+        let slices = PassSlices {
             position,
             velocity,
             angular_velocity,
@@ -630,8 +633,8 @@ impl Simulation {
             tangential: &mut neighbours.tangential,
             rolling: &mut neighbours.rolling,
             reach_flags: &mut neighbours.reach_flags,
-            wall_new: &mut self.wall_history_next,
         };
+        let all = ChunkArrays { first: 0, end: chunks, slices, wall_new: &mut self.wall_history_next };
         let bounds = self.balance.bounds(&neighbours.chunk_start, thread_count()).to_vec();
         let mut block_seconds = vec![0.0; bounds.len() - 1];
         let total = run_blocks(&context, &layout, all, &bounds, &mut block_seconds);
