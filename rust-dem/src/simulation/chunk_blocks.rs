@@ -206,13 +206,15 @@ pub(super) fn block_order(lo: usize, hi: usize) -> Vec<(usize, bool)> {
     order
 }
 
-/// How many tasks of [`block_order`] run in the first stage: task `lo`, and the kick of chunk
-/// 0 with it (chunk 0 is complete after task 0).
-pub(super) fn first_stage_len(lo: usize) -> usize {
+/// The first chunk of the second-stage piece of the block starting at chunk `lo`. The first
+/// stage runs only the first task of each block's order (task `lo`), so that the blocks' first
+/// stages are the same size; the second stage runs the rest on chunks `lo + 1` on, and for the
+/// first block on chunk 0 too, whose kick-only task follows task 0 in its order.
+pub(super) fn second_stage_first_chunk(lo: usize) -> usize {
     if lo == 0 {
-        2
+        0
     } else {
-        1
+        lo + 1
     }
 }
 
@@ -346,16 +348,15 @@ mod tests {
                     for (k, &(c, kick_only)) in order.iter().enumerate() {
                         // The chunks the task writes, and those its piece of the block holds.
                         let (first, last) = if kick_only { (0, 0) } else { (c, (c + 1).min(chunks - 1)) };
-                        let (own_lo, own_hi) = if k < first_stage_len(lo) { (lo, lo + 1) } else { (lo + 1, hi) };
+                        let (own_lo, own_hi) = if k == 0 { (lo, lo + 1) } else { (second_stage_first_chunk(lo), hi) };
                         assert!(own_lo <= first && last <= own_hi, "task {c} (stage of entry {k}) outside its piece of block {lo}..{hi}");
                     }
                 }
                 // Stage 1 of every block, then stage 2 of every block (the threads' order
                 // within a stage does not matter: their chunks are disjoint).
                 for stage in 0..2 {
-                    for (b, order) in stages.iter().enumerate() {
-                        let split = first_stage_len(bounds[b]).min(order.len());
-                        let part = if stage == 0 { &order[..split] } else { &order[split..] };
+                    for order in &stages {
+                        let part = if stage == 0 { &order[..1] } else { &order[1..] };
                         for &(c, kick_only) in part {
                             let key = if kick_only { chunks } else { c };
                             assert!(when[key].is_none(), "task {c} twice");

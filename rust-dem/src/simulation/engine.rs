@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
-use super::chunk_blocks::{block_order, first_stage_len, BlockBalance, ChunkArrays, ChunkTask, PassLayout, PassSlices};
+use super::chunk_blocks::{block_order, second_stage_first_chunk, BlockBalance, ChunkArrays, ChunkTask, PassLayout, PassSlices};
 use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
@@ -232,21 +232,22 @@ fn run_blocks(context: &TaskContext, layout: &PassLayout, mut all: ChunkArrays, 
         return run_order(context, layout, &mut all, &orders[0]);
     }
     let lows = &bounds[..bounds.len() - 1];
-    // Stage 1: chunks lo and lo + 1 of each block; stage 2: lo + 1 up to the next block's lo.
+    // Stage 1: chunks lo and lo + 1 of each block; stage 2: lo + 1 (block 0: 0) up to the next
+    // block's lo.
     let stage_one_cuts: Vec<usize> = lows.iter().flat_map(|&lo| [lo, lo + 2]).filter(|&c| c > 0 && c < chunks).collect();
     let mut cuts = stage_one_cuts;
     cuts.dedup();
     let pieces = all.reborrow().split_at_chunks(&cuts, layout);
     let stage_one = pieces
         .into_iter()
-        .filter_map(|piece| lows.iter().position(|&lo| lo == piece.first).map(|b| (b, piece, &orders[b][..first_stage_len(lows[b])])))
+        .filter_map(|piece| lows.iter().position(|&lo| lo == piece.first).map(|b| (b, piece, &orders[b][..1])))
         .collect();
     let first = run_pieces(context, layout, stage_one, seconds);
-    let cuts: Vec<usize> = lows.iter().map(|&lo| lo + 1).filter(|&c| c < chunks).collect();
+    let cuts: Vec<usize> = lows.iter().map(|&lo| second_stage_first_chunk(lo)).filter(|&c| c > 0 && c < chunks).collect();
     let pieces = all.split_at_chunks(&cuts, layout);
     let stage_two = pieces
         .into_iter()
-        .filter_map(|piece| lows.iter().position(|&lo| lo + 1 == piece.first).map(|b| (b, piece, &orders[b][first_stage_len(lows[b])..])))
+        .filter_map(|piece| lows.iter().position(|&lo| second_stage_first_chunk(lo) == piece.first).map(|b| (b, piece, &orders[b][1..])))
         .collect();
     first.combine(run_pieces(context, layout, stage_two, seconds))
 }
@@ -463,12 +464,23 @@ impl Simulation {
         Ok(())
     }
 
-    /// Runs `steps` steps (stops at the first error).
+    /// Runs `steps` steps (stops at the first error). With several threads, a caller outside
+    /// the thread pool has the loop run on a pool thread (`rayon::scope`), so that the two
+    /// fork-joins of each step hand work between pool threads instead of waking the calling
+    /// thread twice per step (measured in session 5 on two threads: the dense bed 2.18-2.25 s
+    /// against 2.26-2.41 s). Same bits either way.
     pub fn run(&mut self, steps: u64) -> DemResult<()> {
-        for _ in 0..steps {
-            self.step()?;
+        let mut steps_loop = || -> DemResult<()> {
+            for _ in 0..steps {
+                self.step()?;
+            }
+            Ok(())
+        };
+        #[cfg(feature = "parallel")]
+        if thread_count() > 1 && rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| steps_loop());
         }
-        Ok(())
+        steps_loop()
     }
 
     /// Recreates what a restart file does not hold (scratch buffers, timers).
