@@ -37,8 +37,9 @@ pub mod ffi {
         /// `demTimeStepFraction`: chi of eq. 17, dt_DEM = chi * dt_Rayleigh, in (0, 0.5].
         pub dem_time_step_fraction: f64,
         /// `interpolation`: the fluid velocity the drag sees: "mappingWeights" (the particle's
-        /// own mapping weights), "cell" (its centre cell's) or "inverseDistance" (the centre
-        /// cell and its face neighbours); the last two through a lagged explicit correction.
+        /// own mapping weights), "cell" (its centre cell's), "inverseDistance" (the centre cell
+        /// and its face neighbours) or "cellPoint" (OpenFOAM's, from the point values `u_points`);
+        /// all but the first through a lagged explicit correction.
         pub interpolation: String,
     }
 

@@ -32,13 +32,19 @@ pub struct DriftReport {
 /// handing work to a pool thread.
 #[inline]
 pub fn use_threads() -> bool {
+    thread_count() > 1
+}
+
+/// Threads of the current rayon pool (1 without the `parallel` feature).
+#[inline]
+pub fn thread_count() -> usize {
     #[cfg(feature = "parallel")]
     {
-        rayon::current_num_threads() > 1
+        rayon::current_num_threads()
     }
     #[cfg(not(feature = "parallel"))]
     {
-        false
+        1
     }
 }
 

@@ -218,12 +218,17 @@ pub(super) fn second_stage_first_chunk(lo: usize) -> usize {
     }
 }
 
+/// Blocks for `threads` threads over `chunks` chunks: one per thread, each at least two chunks.
+fn block_count(chunks: usize, threads: usize) -> usize {
+    threads.min(chunks / 2).max(1)
+}
+
 /// Block boundaries for `threads` threads: `[0, m1, ..., chunks]` with every inner boundary even
 /// and every block at least two chunks long, each block holding about the same number of
 /// particles. Fewer blocks when there are too few chunks.
 pub(super) fn block_bounds(chunk_start: &[u32], threads: usize) -> Vec<usize> {
     let chunks = chunk_start.len() - 1;
-    let blocks = threads.min(chunks / 2).max(1);
+    let blocks = block_count(chunks, threads);
     let total = chunk_start[chunks] as u64;
     let mut bounds = vec![0usize];
     for b in 1..blocks {
@@ -267,8 +272,7 @@ impl BlockBalance {
     /// The bounds for this pass: those kept, unless the chunk or thread count changed.
     pub fn bounds(&mut self, chunk_start: &[u32], threads: usize) -> &[usize] {
         let chunks = chunk_start.len() - 1;
-        let blocks = threads.min(chunks / 2).max(1);
-        if self.bounds.len() != blocks + 1 || self.bounds.last() != Some(&chunks) {
+        if self.bounds.len() != block_count(chunks, threads) + 1 || self.bounds.last() != Some(&chunks) {
             self.bounds = block_bounds(chunk_start, threads);
             self.seconds = vec![0.0; self.bounds.len() - 1];
             self.steps = 0;

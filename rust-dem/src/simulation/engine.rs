@@ -31,7 +31,7 @@ use crate::contact::{ContactModel, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
-use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, DriftInputs, DriftReport, Masses};
+use crate::integrate::{kick_and_predict_range, kick_drift, kick_drift_range, thread_count, DriftInputs, DriftReport, Masses};
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
@@ -234,8 +234,7 @@ fn run_blocks(context: &TaskContext, layout: &PassLayout, mut all: ChunkArrays, 
     let lows = &bounds[..bounds.len() - 1];
     // Stage 1: chunks lo and lo + 1 of each block; stage 2: lo + 1 (block 0: 0) up to the next
     // block's lo.
-    let stage_one_cuts: Vec<usize> = lows.iter().flat_map(|&lo| [lo, lo + 2]).filter(|&c| c > 0 && c < chunks).collect();
-    let mut cuts = stage_one_cuts;
+    let mut cuts: Vec<usize> = lows.iter().flat_map(|&lo| [lo, lo + 2]).filter(|&c| c > 0 && c < chunks).collect();
     cuts.dedup();
     let pieces = all.reborrow().split_at_chunks(&cuts, layout);
     let stage_one = pieces
@@ -467,8 +466,8 @@ impl Simulation {
     /// Runs `steps` steps (stops at the first error). With several threads, a caller outside
     /// the thread pool has the loop run on a pool thread (`rayon::scope`), so that the two
     /// fork-joins of each step hand work between pool threads instead of waking the calling
-    /// thread twice per step (measured in session 5 on two threads: the dense bed 2.18-2.25 s
-    /// against 2.26-2.41 s). Same bits either way.
+    /// thread twice per step (session 5, two threads, the dense-bed example with a temporary
+    /// switch: 2.18-2.28 s against 2.26-2.50 s; bench/README.md section 8). Same bits either way.
     pub fn run(&mut self, steps: u64) -> DemResult<()> {
         let mut steps_loop = || -> DemResult<()> {
             for _ in 0..steps {
@@ -753,18 +752,6 @@ impl Simulation {
                 )
             },
         }
-    }
-}
-
-/// Threads of the current rayon pool (1 without the `parallel` feature).
-fn thread_count() -> usize {
-    #[cfg(feature = "parallel")]
-    {
-        rayon::current_num_threads()
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        1
     }
 }
 
