@@ -16,8 +16,8 @@
 //! The particle range is split into `chunk_start` chunks at slab boundaries, with a chunk size
 //! fixed by the particle count only (never by the thread count): a pair owned by a particle in
 //! chunk `c` has its partner in chunk `c` or `c + 1`. Forces can thus be scattered to both sides
-//! of each pair by first running the even chunks in parallel, then the odd chunks, with no two
-//! tasks writing the same particle and with a summation order independent of the thread count.
+//! of each pair by running each odd chunk after its even neighbours, with no two tasks writing the
+//! same particle at once and with a summation order independent of the thread count.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -26,9 +26,9 @@ use super::cell_grid::CellGrid;
 use crate::particles::{invert_permutation, ParticleStore};
 
 /// Target number of particles per chunk of the parallel force pass (fixed, so results do not
-/// depend on the number of threads). The threads' blocks move by two chunks when they balance
-/// (simulation/chunk_blocks.rs), so smaller chunks balance finer; 512 is about one cell slab of
-/// the 31,152-bead dense bed (measured in session 5: the same one-thread speed as 1024).
+/// depend on the number of threads). Where the threads meet, and the bounds of their regions,
+/// fall on chunks (simulation/chunk_sweeps.rs), so smaller chunks balance finer; 512 is about
+/// one cell slab of the 31,152-bead dense bed (session 5: the same one-thread speed as 1024).
 const PARTICLES_PER_CHUNK: usize = 512;
 
 /// Neighbour lists, contact history, and the state of the skin criterion.

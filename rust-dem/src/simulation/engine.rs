@@ -8,11 +8,11 @@
 //! this step's drift triggers no rebuild (it computes exactly what the drift will find), the
 //! drift runs inside the force pass, chunk by chunk, instead of in a pass of its own.
 //!
-//! Parallel force pass without atomics: a task owns (as disjoint `&mut` slices, so the compiler
-//! checks it) the position, force, torque and velocity entries of its chunk and the next one,
-//! which hold every partner of its pairs (see [`crate::neighbour`]); the chunks depend only on
-//! the particles, never on the thread count. Each thread sweeps a block of consecutive chunks
-//! ([`super::chunk_blocks`]). Forces are summed in an order fixed by the storage order and the
+//! Parallel force pass without atomic forces: a task owns (as `&mut` slices) the position,
+//! force, torque and velocity entries of its chunk and the next one, which hold every partner
+//! of its pairs (see [`crate::neighbour`]); the chunks depend only on the particles, never on
+//! the thread count. The threads sweep the chunks towards each other and never run two tasks
+//! that share a chunk at once ([`super::chunk_sweeps`]; checked in debug builds). Forces are summed in an order fixed by the storage order and the
 //! chunking (each even task before its odd neighbours), so a run gives the same bits with any
 //! number of threads, from run to run, and with or without the fused drift.
 
@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
-use super::chunk_blocks::{block_order, second_stage_first_chunk, BlockBalance, ChunkArrays, ChunkTask, PassLayout, PassSlices};
+use super::chunk_sweeps::{ChunkTask, PassArrays, PassLayout, PassSlices, RegionBalance, Sweeps};
 use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
@@ -77,9 +77,9 @@ pub struct Simulation {
     /// every mutable access to the particles).
     #[serde(skip)]
     pub(crate) uniform_spheres: Option<Option<UniformSpheres>>,
-    /// The blocks of chunks the threads run, balanced from their measured times.
+    /// The regions of chunks the pairs of threads sweep, balanced from their measured times.
     #[serde(skip)]
-    balance: BlockBalance,
+    balance: RegionBalance,
 }
 
 /// Wall-clock time spent in each stage of the step loop since the simulation was built, s.
@@ -222,59 +222,28 @@ impl TaskContext<'_> {
     }
 }
 
-/// Runs the force pass: with one block (`bounds` = `[0, chunks]`) every task on this thread
-/// in the block's order; with more, the two stages of [`super::chunk_blocks`], the blocks of
-/// each stage in parallel.
-fn run_blocks(context: &TaskContext, layout: &PassLayout, mut all: ChunkArrays, bounds: &[usize], seconds: &mut [f64]) -> TaskResult {
-    let chunks = *bounds.last().expect("block bounds end with the chunk count");
-    let orders: Vec<Vec<(usize, bool)>> = bounds.windows(2).map(|w| block_order(w[0], w[1])).collect();
-    if orders.len() == 1 {
-        return run_order(context, layout, &mut all, &orders[0]);
-    }
-    let lows = &bounds[..bounds.len() - 1];
-    // Stage 1: chunks lo and lo + 1 of each block; stage 2: lo + 1 (block 0: 0) up to the next
-    // block's lo.
-    let mut cuts: Vec<usize> = lows.iter().flat_map(|&lo| [lo, lo + 2]).filter(|&c| c > 0 && c < chunks).collect();
-    cuts.dedup();
-    let pieces = all.reborrow().split_at_chunks(&cuts, layout);
-    let stage_one = pieces
-        .into_iter()
-        .filter_map(|piece| lows.iter().position(|&lo| lo == piece.first).map(|b| (b, piece, &orders[b][..1])))
-        .collect();
-    let first = run_pieces(context, layout, stage_one, seconds);
-    let cuts: Vec<usize> = lows.iter().map(|&lo| second_stage_first_chunk(lo)).filter(|&c| c > 0 && c < chunks).collect();
-    let pieces = all.split_at_chunks(&cuts, layout);
-    let stage_two = pieces
-        .into_iter()
-        .filter_map(|piece| lows.iter().position(|&lo| second_stage_first_chunk(lo) == piece.first).map(|b| (b, piece, &orders[b][1..])))
-        .collect();
-    first.combine(run_pieces(context, layout, stage_two, seconds))
-}
-
-/// Runs `order` on the arrays of one piece of a block, one task after the other.
-fn run_order(context: &TaskContext, layout: &PassLayout, piece: &mut ChunkArrays, order: &[(usize, bool)]) -> TaskResult {
-    order.iter().fold(TaskResult::default(), |total, &(chunk, kick_only)| total.combine(context.run(piece.task(chunk, kick_only, layout))))
-}
-
-/// A piece of a block for one stage: the block's index, its arrays and its tasks.
-type Piece<'a, 'o> = (usize, ChunkArrays<'a>, &'o [(usize, bool)]);
-
-/// Runs each piece's order, the pieces in parallel (they hold
-/// disjoint chunks); adds each piece's wall-clock time to its block's `seconds`.
-fn run_pieces(context: &TaskContext, layout: &PassLayout, pieces: Vec<Piece>, seconds: &mut [f64]) -> TaskResult {
-    let timed = |(block, mut piece, order): Piece| {
+/// Runs the force pass: each sweeper of `sweeps` as one job of the thread pool (a lone one on
+/// this thread), each combining what its tasks found. Returns the total and each region's
+/// seconds.
+fn run_sweeps(context: &TaskContext, layout: &PassLayout, arrays: &PassArrays, sweeps: &Sweeps) -> (TaskResult, Vec<f64>) {
+    let sweep = |sweeper: usize| {
         let clock = std::time::Instant::now();
-        let result = run_order(context, layout, &mut piece, order);
-        (block, clock.elapsed().as_secs_f64(), result)
+        let mut total = TaskResult::default();
+        sweeps.sweep(sweeper, |chunk, kick_only| {
+            // SAFETY: `Sweeps::sweep` never runs two tasks that share a chunk at the same time.
+            let task = unsafe { arrays.task(chunk, kick_only, layout) };
+            total = total.combine(context.run(task));
+        });
+        (total, clock.elapsed().as_secs_f64())
     };
     #[cfg(feature = "parallel")]
-    let done: Vec<(usize, f64, TaskResult)> = pieces.into_par_iter().map(timed).collect();
+    let done: Vec<(TaskResult, f64)> =
+        if sweeps.sweepers() > 1 { (0..sweeps.sweepers()).into_par_iter().map(sweep).collect() } else { vec![sweep(0)] };
     #[cfg(not(feature = "parallel"))]
-    let done: Vec<(usize, f64, TaskResult)> = pieces.into_iter().map(timed).collect();
-    done.into_iter().fold(TaskResult::default(), |total, (block, time, result)| {
-        seconds[block] += time;
-        total.combine(result)
-    })
+    let done: Vec<(TaskResult, f64)> = (0..sweeps.sweepers()).map(sweep).collect();
+    let seconds: Vec<f64> = done.iter().map(|&(_, s)| s).collect();
+    let total = done.into_iter().fold(TaskResult::default(), |total, (result, _)| total.combine(result));
+    (total, sweeps.region_seconds(&seconds))
 }
 
 impl Simulation {
@@ -356,7 +325,7 @@ impl Simulation {
             next_drift: None,
             stage_times: StageTimes::default(),
             uniform_spheres: None,
-            balance: BlockBalance::default(),
+            balance: RegionBalance::default(),
         };
         simulation.rebuild_neighbours();
         simulation.check_initial_overlaps()?;
@@ -566,8 +535,8 @@ impl Simulation {
     /// trigger a rebuild: see [`Self::step`]) runs just before the chunk's forces. Returns false
     /// if a kicked velocity is not finite.
     ///
-    /// The tasks and their order: [`super::chunk_blocks`] (one block per thread, each swept
-    /// once; the same bits with any number of threads).
+    /// The tasks and their order: [`super::chunk_sweeps`] (the threads sweep towards each
+    /// other, each sweeping its part of memory once; the same bits with any number of threads).
     fn compute_forces(&mut self, kick: Option<(f64, Vector3<f64>)>, drift: bool) -> bool {
         if !self.brute_force_walls && !self.wall_candidates.matches(&self.walls, self.store.len()) {
             let s = &self.store;
@@ -645,11 +614,11 @@ impl Simulation {
             rolling: &mut neighbours.rolling,
             reach_flags: &mut neighbours.reach_flags,
         };
-        let all = ChunkArrays { first: 0, end: chunks, slices, wall_new: &mut self.wall_history_next };
-        let bounds = self.balance.bounds(&neighbours.chunk_start, thread_count()).to_vec();
-        let mut block_seconds = vec![0.0; bounds.len() - 1];
-        let total = run_blocks(&context, &layout, all, &bounds, &mut block_seconds);
-        self.balance.record(&block_seconds);
+        let arrays = PassArrays::new(slices, &mut self.wall_history_next);
+        let threads = thread_count();
+        let sweeps = Sweeps::new(chunks, self.balance.bounds(&neighbours.chunk_start, threads), threads);
+        let (total, region_seconds) = run_sweeps(&context, &layout, &arrays, &sweeps);
+        self.balance.record(&region_seconds);
         std::mem::swap(&mut self.wall_history, &mut self.wall_history_next);
         self.last_overlap = total.record;
         self.next_drift = if kick.is_some() { Some(total.next_drift) } else { None };

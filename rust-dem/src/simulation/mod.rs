@@ -1,7 +1,7 @@
 //! The DEM run: settings, the step loop ([`Simulation`]), the particle-pair and particle-wall
 //! force passes, the wall set, diagnostics.
 
-mod chunk_blocks;
+mod chunk_sweeps;
 mod diagnostics;
 mod engine;
 mod pair_forces;
