@@ -10,16 +10,17 @@
 //! writes only its two chunks, so two tasks may run at once unless they share a chunk, which
 //! only an odd task and its even neighbours do.
 //!
-//! So the even tasks are claimed and the odd ones follow: an odd task is run, right away, by
-//! the thread that completes the second of its even neighbours (a counter per odd task), and no
-//! thread ever waits for another. The threads sweep towards each other: with two threads one
-//! claims the even tasks from chunk 0 upwards, the other from the last chunk downwards, each
-//! running 0, (kick 0), 2, 1, 4, 3, ... or its mirror image, so a chunk's data is still in cache
-//! when its second task runs and each thread sweeps its part of memory once; where they meet
-//! is decided as they go, so a thread that is slowed down (by the other work of its core, or a
-//! denser part of the bed) leaves more chunks to the other one. One thread runs the same order
-//! alone. With more threads the chunks are cut into regions, one per pair of threads, balanced
-//! from their measured times ([`RegionBalance`]), and the pairs meet within their regions.
+//! So the even tasks are claimed and the odd ones follow: an odd task runs on the first thread
+//! that finds both its even neighbours done (a counter per odd task), and a thread waits for
+//! another only at the end of its sweep (see [`Sweeps::sweep`]). The threads sweep towards each
+//! other: with two threads one claims the even tasks from chunk 0 upwards, the other from the
+//! last chunk downwards, each running 0, (kick 0), 2, 1, 4, 3, ... or its mirror image, so a
+//! chunk's data is still in cache when its second task runs and each thread sweeps its part of
+//! memory once; where they meet is decided as they go, so a thread that is slowed down (by the
+//! other work of its core, or a denser part of the bed) leaves more chunks to the other one.
+//! One thread runs the same order alone. With more threads the chunks are cut into regions, one
+//! per pair of threads, balanced from their measured times ([`RegionBalance`]), and the pairs
+//! meet within their regions.
 //! Only the order in which tasks run changes, never the order in which a force is summed: the
 //! bits are the same with any number of threads.
 
@@ -236,7 +237,7 @@ pub(super) struct Sweeps {
     /// Per odd task `2k + 1`, at index `k`: its even neighbours completed so far, plus
     /// [`TAKEN`] once a thread has taken it.
     odd_state: Vec<AtomicU8>,
-    /// Per chunk: a task writing it is running (checks the schedule in debug builds).
+    /// Per chunk: a task writing it is running (checks the schedule in test and debug builds).
     #[cfg(any(test, debug_assertions))]
     busy: Vec<std::sync::atomic::AtomicBool>,
 }
