@@ -12,6 +12,8 @@
 //! history of every pair in contact follows its two particles through the permutation (so it is
 //! effectively keyed by the two stable ids); pairs that are no longer neighbours lose their
 //! history, which is correct since they cannot have been in contact (skin criterion).
+//! The search for the pairs (the bulk of a rebuild) runs on the threads in pieces of whole
+//! chunks; each row comes out the same whatever the pieces.
 //!
 //! The particle range is split into `chunk_start` chunks at slab boundaries, with a chunk size
 //! fixed by the particle count only (never by the thread count): a pair owned by a particle in
@@ -23,7 +25,11 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::cell_grid::CellGrid;
+use crate::integrate::thread_count;
 use crate::particles::{invert_permutation, ParticleStore};
+
+#[cfg(feature = "parallel")]
+use rayon::prelude::*;
 
 /// Target number of particles per chunk of the parallel force pass (fixed, so results do not
 /// depend on the number of threads). Where the threads meet, and the bounds of their regions,
@@ -128,6 +134,131 @@ struct SavedHistory {
     high: u32,
     tangential: Vector3<f64>,
     rolling: Vector3<f64>,
+}
+
+/// What the search of the rows of a rebuild reads: the particles in their new order, their
+/// cells, and the history saved from the last list.
+struct RowSearch<'a> {
+    store: &'a ParticleStore,
+    grid: &'a CellGrid,
+    cell_start: &'a [u32],
+    cell_of: &'a [u32],
+    skin: f64,
+    /// Sorted by `(low, high)`.
+    saved: &'a [SavedHistory],
+    keep_rolling: bool,
+}
+
+/// The rows of the half list of a run of particles.
+struct Rows {
+    /// Start of each particle's row in `partner`.
+    offsets: Vec<u32>,
+    partner: Vec<u32>,
+    tangential: Vec<Vector3<f64>>,
+    /// Empty when no rolling history is kept.
+    rolling: Vec<Vector3<f64>>,
+}
+
+/// The 13 cell offsets of the forward half of the 3x3x3 stencil.
+const FORWARD: [[isize; 3]; 13] = {
+    let mut list = [[0isize; 3]; 13];
+    let mut n = 0;
+    let mut code = 14;
+    // The codes 14..27 of (ds, dm, df) in base 3 from -1 are those after (0, 0, 0).
+    while code < 27 {
+        list[n] = [code / 9 - 1, code / 3 % 3 - 1, code % 3 - 1];
+        n += 1;
+        code += 1;
+    }
+    list
+};
+
+impl RowSearch<'_> {
+    /// The rows of particles `range`: partners `j > i` within reach (own cell after `i`, then
+    /// the forward cells), each with its saved history or zero. `expected` sizes the history.
+    fn rows(&self, range: std::ops::Range<usize>, expected: usize) -> Rows {
+        let (store, grid, cell_start) = (self.store, self.grid, self.cell_start);
+        let mut rows = Rows {
+            // One more for the end of the list when this is the only piece.
+            offsets: Vec::with_capacity(range.len() + 1),
+            partner: Vec::with_capacity(expected),
+            tangential: Vec::with_capacity(expected),
+            rolling: if self.keep_rolling { Vec::with_capacity(expected) } else { Vec::new() },
+        };
+        let dims = grid.dims;
+        let mut cursor = self.saved.partition_point(|h| (h.low as usize) < range.start);
+        for i in range {
+            rows.offsets.push(rows.partner.len() as u32);
+            let pi = store.position[i];
+            let ri = store.radius[i];
+            let ci = grid.coordinates(&pi);
+            let own = self.cell_of[i] as usize;
+            let first_row = rows.partner.len();
+            let consider = |j: usize, partner: &mut Vec<u32>| {
+                let reach = ri + store.radius[j] + self.skin;
+                if (store.position[j] - pi).norm_squared() < reach * reach {
+                    partner.push(j as u32);
+                }
+            };
+            for j in (i + 1)..cell_start[own + 1] as usize {
+                consider(j, &mut rows.partner);
+            }
+            for offset in &FORWARD {
+                let c = [0, 1, 2].map(|k| ci[k] as isize + offset[k]);
+                if (0..3).any(|k| c[k] < 0 || c[k] >= dims[k] as isize) {
+                    continue;
+                }
+                let cell = grid.linear(c.map(|x| x as usize));
+                for j in cell_start[cell] as usize..cell_start[cell + 1] as usize {
+                    consider(j, &mut rows.partner);
+                }
+            }
+            // Attach saved history: `saved` is sorted by (low, high), and owners come in order.
+            while cursor < self.saved.len() && (self.saved[cursor].low as usize) < i {
+                cursor += 1;
+            }
+            for k in first_row..rows.partner.len() {
+                let j = rows.partner[k];
+                let mut tangential = Vector3::zeros();
+                let mut rolling = Vector3::zeros();
+                let mut m = cursor;
+                while m < self.saved.len() && self.saved[m].low as usize == i {
+                    if self.saved[m].high == j {
+                        tangential = self.saved[m].tangential;
+                        rolling = self.saved[m].rolling;
+                        break;
+                    }
+                    m += 1;
+                }
+                rows.tangential.push(tangential);
+                if self.keep_rolling {
+                    rows.rolling.push(rolling);
+                }
+            }
+        }
+        rows
+    }
+}
+
+/// Particle bounds of the pieces of the search for `threads` threads: runs of whole chunks
+/// (`chunk_start`), about the same number of particles each; one piece for one thread.
+fn piece_bounds(chunk_start: &[u32], threads: usize) -> Vec<usize> {
+    let chunks = chunk_start.len() - 1;
+    let pieces = threads.clamp(1, chunks.max(1));
+    let total = *chunk_start.last().unwrap_or(&0) as usize;
+    let mut bounds: Vec<usize> = (0..=pieces)
+        .map(|p| {
+            let target = total * p / pieces;
+            chunk_start[chunk_start.partition_point(|&c| (c as usize) < target).min(chunks)] as usize
+        })
+        .collect();
+    bounds[0] = 0;
+    bounds[pieces] = total;
+    bounds.dedup();
+    if bounds.len() == 1 {
+        bounds.push(total);
+    }
+    bounds
 }
 
 impl NeighbourList {
@@ -236,80 +367,41 @@ impl NeighbourList {
         crate::particles::permute_in_place(&mut cell_of, &s.new_to_old, &mut s.visited);
         s.cell_of = cell_of;
 
-        // Build the half list with the 13-cell forward stencil.
-        self.offsets.clear();
-        self.offsets.reserve_exact(n + 1);
-        self.partner.clear();
-        // The history arrays are 6x the partner array per pair: size them from the last build
-        // (10 % headroom) rather than letting them double.
-        let expected = self.tangential.len() + self.tangential.len() / 10 + 16;
-        self.tangential = Vec::with_capacity(expected);
-        self.rolling = if self.keep_rolling { Vec::with_capacity(expected) } else { Vec::new() };
-        let forward: Vec<[isize; 3]> = {
-            let mut list = Vec::with_capacity(13);
-            for ds in -1isize..=1 {
-                for dm in -1isize..=1 {
-                    for df in -1isize..=1 {
-                        if (ds, dm, df) > (0, 0, 0) {
-                            list.push([ds, dm, df]);
-                        }
-                    }
-                }
-            }
-            list
-        };
-        let mut cursor = 0usize;
+        // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
         let dims = grid.dims;
-        for i in 0..n {
-            self.offsets.push(self.partner.len() as u32);
-            let pi = store.position[i];
-            let ri = store.radius[i];
-            let ci = grid.coordinates(&pi);
-            let own = s.cell_of[i] as usize;
-            let first_row = self.partner.len();
-            let consider = |j: usize, partner: &mut Vec<u32>| {
-                let reach = ri + store.radius[j] + self.skin;
-                if (store.position[j] - pi).norm_squared() < reach * reach {
-                    partner.push(j as u32);
-                }
-            };
-            for j in (i + 1)..s.cell_start[own + 1] as usize {
-                consider(j, &mut self.partner);
-            }
-            for offset in &forward {
-                let c = [0, 1, 2].map(|k| ci[k] as isize + offset[k]);
-                if (0..3).any(|k| c[k] < 0 || c[k] >= dims[k] as isize) {
-                    continue;
-                }
-                let cell = grid.linear(c.map(|x| x as usize));
-                for j in s.cell_start[cell] as usize..s.cell_start[cell + 1] as usize {
-                    consider(j, &mut self.partner);
-                }
-            }
-            // Attach saved history: `saved` is sorted by (low, high), and owners come in order.
-            while cursor < saved.len() && (saved[cursor].low as usize) < i {
-                cursor += 1;
-            }
-            for k in first_row..self.partner.len() {
-                let j = self.partner[k];
-                let mut tangential = Vector3::zeros();
-                let mut rolling = Vector3::zeros();
-                let mut m = cursor;
-                while m < saved.len() && saved[m].low as usize == i {
-                    if saved[m].high == j {
-                        tangential = saved[m].tangential;
-                        rolling = saved[m].rolling;
-                        break;
-                    }
-                    m += 1;
-                }
-                self.tangential.push(tangential);
-                if self.keep_rolling {
-                    self.rolling.push(rolling);
-                }
+        self.chunk_start.clear();
+        self.chunk_start.push(0);
+        let slab_cells = dims[1] * dims[2];
+        for slab in 1..dims[0] {
+            let start = s.cell_start[slab * slab_cells];
+            let last = *self.chunk_start.last().unwrap_or(&0);
+            if (start - last) as usize >= PARTICLES_PER_CHUNK && (n as u32 - start) as usize >= PARTICLES_PER_CHUNK / 2 {
+                self.chunk_start.push(start);
             }
         }
-        self.offsets.push(self.partner.len() as u32);
+        self.chunk_start.push(n as u32);
+
+        // The half list with the 13-cell forward stencil, in pieces of whole chunks, one per
+        // thread (each row is the same whatever the pieces).
+        let search = RowSearch {
+            store,
+            grid: &grid,
+            cell_start: &s.cell_start,
+            cell_of: &s.cell_of,
+            skin: self.skin,
+            saved: &saved,
+            keep_rolling: self.keep_rolling,
+        };
+        let pieces = piece_bounds(&self.chunk_start, thread_count());
+        // The history arrays are 6x the partner array per pair: size them from the last build
+        // (10 % headroom) rather than letting them double.
+        let expected = (self.tangential.len() + self.tangential.len() / 10) / (pieces.len() - 1) + 16;
+        let search_piece = |w: &[usize]| search.rows(w[0]..w[1], expected);
+        #[cfg(feature = "parallel")]
+        let rows: Vec<Rows> = if pieces.len() > 2 { pieces.par_windows(2).map(search_piece).collect() } else { vec![search_piece(&pieces)] };
+        #[cfg(not(feature = "parallel"))]
+        let rows: Vec<Rows> = pieces.windows(2).map(search_piece).collect();
+        self.join_rows(rows, n);
         let slack = |len: usize| len + len / 4 + 64;
         if self.partner.capacity() > slack(self.partner.len()) {
             self.partner.shrink_to_fit();
@@ -329,25 +421,36 @@ impl NeighbourList {
             self.pair_owner.shrink_to_fit();
         }
 
-        // Chunks at slab boundaries, about PARTICLES_PER_CHUNK particles each.
-        self.chunk_start.clear();
-        self.chunk_start.push(0);
-        let slab_cells = dims[1] * dims[2];
-        for slab in 1..dims[0] {
-            let start = s.cell_start[slab * slab_cells];
-            let last = *self.chunk_start.last().unwrap_or(&0);
-            if (start - last) as usize >= PARTICLES_PER_CHUNK && (n as u32 - start) as usize >= PARTICLES_PER_CHUNK / 2 {
-                self.chunk_start.push(start);
-            }
-        }
-        self.chunk_start.push(n as u32);
-
         // Reference positions for the skin criterion.
         self.reference.clear();
         self.reference.extend(store.position.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32]));
         let largest = store.position.iter().map(|p| p.amax()).fold(0.0, f64::max);
         self.trigger_distance = 0.5 * self.skin - 4.0 * f32::EPSILON as f64 * largest;
         self.builds += 1;
+    }
+
+    /// Joins the rows of the pieces of a rebuild (in particle order) into the list, `n`
+    /// particles in all.
+    fn join_rows(&mut self, mut rows: Vec<Rows>, n: usize) {
+        if rows.len() == 1 {
+            let one = rows.pop().expect("one piece");
+            (self.offsets, self.partner, self.tangential, self.rolling) = (one.offsets, one.partner, one.tangential, one.rolling);
+        } else {
+            let pairs: usize = rows.iter().map(|r| r.partner.len()).sum();
+            self.offsets = Vec::with_capacity(n + 1);
+            self.partner = Vec::with_capacity(pairs);
+            self.tangential = Vec::with_capacity(pairs);
+            self.rolling = if self.keep_rolling { Vec::with_capacity(pairs) } else { Vec::new() };
+            for piece in rows {
+                let base = self.partner.len() as u32;
+                self.offsets.extend(piece.offsets.iter().map(|&o| o + base));
+                self.partner.extend_from_slice(&piece.partner);
+                self.tangential.extend_from_slice(&piece.tangential);
+                self.rolling.extend_from_slice(&piece.rolling);
+            }
+        }
+        self.offsets.push(self.partner.len() as u32);
+        debug_assert_eq!(self.offsets.len(), n + 1);
     }
 
     /// Frees the per-particle scratch arrays of the rebuild (the permutation included), keeping
@@ -375,5 +478,119 @@ impl NeighbourList {
             + bytes(&self.scratch.new_to_old)
             + bytes(&self.scratch.old_to_new)
             + bytes(&self.scratch.visited)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// 3,000 spheres of radius 0.5-1 mm at random in a 40 x 20 x 20 mm box (overlaps allowed:
+    /// the list does not care), stable ids 1000 on.
+    fn cloud() -> ParticleStore {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut store = ParticleStore::default();
+        for id in 0..3000u64 {
+            let position = Vector3::new(rng.gen_range(0.0..0.04), rng.gen_range(0.0..0.02), rng.gen_range(0.0..0.02));
+            store.push_sphere(1000 + id, position, Vector3::zeros(), rng.gen_range(0.0005..0.001), 2500.0, 0);
+        }
+        store
+    }
+
+    /// Every pair (by stable ids, lower first) in the list, with its tangential history.
+    fn pairs(list: &NeighbourList, store: &ParticleStore) -> Vec<((u64, u64), Vector3<f64>)> {
+        let mut all = Vec::new();
+        for i in 0..store.len() {
+            for k in list.range(i) {
+                let (a, b) = (store.id[i], store.id[list.partner[k] as usize]);
+                all.push(((a.min(b), a.max(b)), list.tangential[k]));
+            }
+        }
+        all.sort_by_key(|p| p.0);
+        all
+    }
+
+    fn rebuilt_in_pool(threads: usize, store: &mut ParticleStore, list: &mut NeighbourList) {
+        #[cfg(feature = "parallel")]
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| list.rebuild(store));
+        #[cfg(not(feature = "parallel"))]
+        {
+            let _ = threads;
+            list.rebuild(store);
+        }
+    }
+
+    // Reference: a brute-force test of all 4.5 million pairs against r_i + r_j + skin. The list
+    // holds each such pair once (owner before partner), and only those; the partner of a pair
+    // of chunk c lies in chunk c or c + 1; and searching in 1 or 3 pieces gives the same arrays.
+    #[test]
+    fn list_holds_exactly_the_pairs_within_reach() {
+        let skin = 0.0002;
+        let mut store = cloud();
+        let mut list = NeighbourList::new(skin, false);
+        rebuilt_in_pool(1, &mut store, &mut list);
+        let mut expected = Vec::new();
+        for i in 0..store.len() {
+            for j in i + 1..store.len() {
+                let reach = store.radius[i] + store.radius[j] + skin;
+                if (store.position[i] - store.position[j]).norm_squared() < reach * reach {
+                    expected.push((store.id[i].min(store.id[j]), store.id[i].max(store.id[j])));
+                }
+            }
+        }
+        expected.sort();
+        let found: Vec<(u64, u64)> = pairs(&list, &store).into_iter().map(|p| p.0).collect();
+        assert!(expected.len() > 3000, "only {} pairs: the test needs a dense cloud", expected.len());
+        assert_eq!(found, expected);
+        for c in 0..list.chunk_start.len() - 1 {
+            for i in list.chunk_start[c] as usize..list.chunk_start[c + 1] as usize {
+                for k in list.range(i) {
+                    let j = list.partner[k];
+                    assert!(j as usize > i && j < list.chunk_start[(c + 2).min(list.chunk_start.len() - 1)], "partner {j} of {i} beyond chunk {}", c + 1);
+                }
+            }
+        }
+        assert!(list.chunk_start.len() > 3, "one chunk only: the test needs several pieces");
+        let mut again = NeighbourList::new(skin, false);
+        let mut store_again = cloud();
+        rebuilt_in_pool(3, &mut store_again, &mut again);
+        assert_eq!((&again.offsets, &again.partner, &again.chunk_start), (&list.offsets, &list.partner, &list.chunk_start));
+    }
+
+    // Reference: the history belongs to the pair of stable ids. After the particles move (so
+    // the reorder changes their storage order) and the list is rebuilt in 1 or 3 pieces, every
+    // pair that stayed within reach keeps its history bit for bit, new pairs have none.
+    #[test]
+    fn history_follows_the_pairs_through_a_rebuild() {
+        for threads in [1, 3] {
+            let skin = 0.0002;
+            let mut store = cloud();
+            let mut list = NeighbourList::new(skin, false);
+            rebuilt_in_pool(1, &mut store, &mut list);
+            for (k, t) in list.tangential.iter_mut().enumerate() {
+                *t = Vector3::new(k as f64 + 1.0, -(k as f64), 0.5);
+            }
+            let before = pairs(&list, &store);
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            for p in &mut store.position {
+                p.x += rng.gen_range(-0.0001..0.0001);
+                p.y += rng.gen_range(-0.0001..0.0001);
+            }
+            rebuilt_in_pool(threads, &mut store, &mut list);
+            let after = pairs(&list, &store);
+            let mut kept = 0;
+            for (key, history) in &after {
+                match before.binary_search_by_key(key, |p| p.0) {
+                    Ok(at) => {
+                        assert_eq!(*history, before[at].1, "pair {key:?} lost its history ({threads} pieces)");
+                        kept += 1;
+                    }
+                    Err(_) => assert_eq!(*history, Vector3::zeros(), "new pair {key:?} has a history"),
+                }
+            }
+            assert!(kept > after.len() / 2, "only {kept} of {} pairs kept: the test needs most to stay", after.len());
+        }
     }
 }
