@@ -1,7 +1,7 @@
 //! Neighbour search: a cell grid with a skin, half (each pair once) neighbour lists in compressed
 //! row storage that also hold the tangential/rolling contact history, the reorder of the particles
 //! into cell order at every rebuild, and the split of the particle range into slabs that lets
-//! threads apply Newton's third law without atomics.
+//! threads apply Newton's third law without atomic forces.
 //!
 //! Rebuilds happen only when some particle has moved more than half the skin since the last
 //! build; the cost of a rebuild is linear in the number of particles (counting sort into cells,

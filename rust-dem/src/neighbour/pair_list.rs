@@ -361,6 +361,10 @@ impl NeighbourList {
             }
         }
         saved.sort_unstable_by_key(|h| (h.low, h.high));
+        // The old list is not needed any more: free it before the new one is built, so that
+        // the peak of a rebuild holds one list (and the history in contact), not two.
+        let previous_pairs = self.partner.len();
+        (self.offsets, self.partner, self.tangential, self.rolling) = Default::default();
 
         store.permute(&s.new_to_old, &mut s.visited);
         let mut cell_of = std::mem::take(&mut s.cell_of);
@@ -395,7 +399,7 @@ impl NeighbourList {
         let pieces = piece_bounds(&self.chunk_start, thread_count());
         // The history arrays are 6x the partner array per pair: size them from the last build
         // (10 % headroom) rather than letting them double.
-        let expected = (self.tangential.len() + self.tangential.len() / 10) / (pieces.len() - 1) + 16;
+        let expected = (previous_pairs + previous_pairs / 10) / (pieces.len() - 1) + 16;
         let search_piece = |w: &[usize]| search.rows(w[0]..w[1], expected);
         #[cfg(feature = "parallel")]
         let rows: Vec<Rows> = if pieces.len() > 2 { pieces.par_windows(2).map(search_piece).collect() } else { vec![search_piece(&pieces)] };
@@ -499,13 +503,15 @@ mod tests {
         store
     }
 
-    /// Every pair (by stable ids, lower first) in the list, with its tangential history.
-    fn pairs(list: &NeighbourList, store: &ParticleStore) -> Vec<((u64, u64), Vector3<f64>)> {
+    /// Every pair (by stable ids, lower first) in the list, with its tangential and rolling
+    /// history (zero when none is kept).
+    fn pairs(list: &NeighbourList, store: &ParticleStore) -> Vec<((u64, u64), [Vector3<f64>; 2])> {
         let mut all = Vec::new();
         for i in 0..store.len() {
             for k in list.range(i) {
                 let (a, b) = (store.id[i], store.id[list.partner[k] as usize]);
-                all.push(((a.min(b), a.max(b)), list.tangential[k]));
+                let rolling = list.rolling.get(k).copied().unwrap_or_else(Vector3::zeros);
+                all.push(((a.min(b), a.max(b)), [list.tangential[k], rolling]));
             }
         }
         all.sort_by_key(|p| p.0);
@@ -561,16 +567,21 @@ mod tests {
 
     // Reference: the history belongs to the pair of stable ids. After the particles move (so
     // the reorder changes their storage order) and the list is rebuilt in 1 or 3 pieces, every
-    // pair that stayed within reach keeps its history bit for bit, new pairs have none.
+    // pair that stayed within reach keeps its tangential and rolling history bit for bit, new
+    // pairs have none.
     #[test]
     fn history_follows_the_pairs_through_a_rebuild() {
         for threads in [1, 3] {
             let skin = 0.0002;
             let mut store = cloud();
-            let mut list = NeighbourList::new(skin, false);
+            let mut list = NeighbourList::new(skin, true);
             rebuilt_in_pool(1, &mut store, &mut list);
             for (k, t) in list.tangential.iter_mut().enumerate() {
                 *t = Vector3::new(k as f64 + 1.0, -(k as f64), 0.5);
+            }
+            // Rolling history on every third pair only, so some pairs carry one kind alone.
+            for (k, r) in list.rolling.iter_mut().enumerate().filter(|(k, _)| k % 3 == 0) {
+                *r = Vector3::new(0.25, k as f64, -1.0);
             }
             let before = pairs(&list, &store);
             let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -587,7 +598,7 @@ mod tests {
                         assert_eq!(*history, before[at].1, "pair {key:?} lost its history ({threads} pieces)");
                         kept += 1;
                     }
-                    Err(_) => assert_eq!(*history, Vector3::zeros(), "new pair {key:?} has a history"),
+                    Err(_) => assert_eq!(*history, [Vector3::zeros(); 2], "new pair {key:?} has a history"),
                 }
             }
             assert!(kept > after.len() / 2, "only {kept} of {} pairs kept: the test needs most to stay", after.len());

@@ -25,7 +25,7 @@
 //! bits are the same with any number of threads.
 
 use std::marker::PhantomData;
-use std::sync::atomic::{AtomicU64, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
@@ -237,9 +237,12 @@ pub(super) struct Sweeps {
     /// Per odd task `2k + 1`, at index `k`: its even neighbours completed so far, plus
     /// [`TAKEN`] once a thread has taken it.
     odd_state: Vec<AtomicU8>,
+    /// Set when a sweeper unwinds from a panic: its increments will never come, so no one may
+    /// wait for them (the panic then reaches the caller instead of a hang).
+    abandoned: AtomicBool,
     /// Per chunk: a task writing it is running (checks the schedule in test and debug builds).
     #[cfg(any(test, debug_assertions))]
-    busy: Vec<std::sync::atomic::AtomicBool>,
+    busy: Vec<AtomicBool>,
 }
 
 impl Sweeps {
@@ -260,6 +263,7 @@ impl Sweeps {
             region_evens,
             roles,
             odd_state: (0..chunks / 2).map(|_| AtomicU8::new(0)).collect(),
+            abandoned: AtomicBool::new(false),
             #[cfg(any(test, debug_assertions))]
             busy: (0..chunks).map(|_| Default::default()).collect(),
         }
@@ -281,6 +285,15 @@ impl Sweeps {
     /// to the partner, which is then still busy with its own odd task. It never waits for a
     /// task of another region (whose sweeper may not have started).
     pub fn sweep(&self, sweeper: usize, mut run: impl FnMut(usize, bool)) {
+        struct OnUnwind<'a>(&'a AtomicBool);
+        impl Drop for OnUnwind<'_> {
+            fn drop(&mut self) {
+                if std::thread::panicking() {
+                    self.0.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+        let _guard = OnUnwind(&self.abandoned);
         let (region, from_top) = self.roles[sweeper];
         let mut waiting = None;
         while let Some(k) = self.regions[region].claim(from_top) {
@@ -332,13 +345,13 @@ impl Sweeps {
         let mut spins = 0u32;
         loop {
             let state = self.odd_state[m / 2].load(Ordering::Relaxed);
-            if state & TAKEN != 0 {
+            if state & TAKEN != 0 || self.abandoned.load(Ordering::Relaxed) {
                 return false;
             }
             if state == self.needed(m) {
                 return self.take(m);
             }
-            spins += 1;
+            spins = spins.wrapping_add(1);
             // A partner descheduled by the system should not cost a core.
             if spins % 1024 == 0 {
                 std::thread::yield_now();
@@ -537,6 +550,30 @@ mod tests {
             sweeps.sweep(0, |c, kick_only| order.push((c, kick_only)));
             assert_eq!(order, expected, "{chunks} chunks");
         }
+    }
+
+    // Reference: a panic in a task must reach the caller, not leave the partner spinning for
+    // the increments the panicking sweeper will never make (sweeper 1 panics in its first task,
+    // the even task next to which sweeper 0 ends up waiting).
+    #[test]
+    fn a_panicking_sweeper_does_not_hang_its_partner() {
+        let (done, outcome) = std::sync::mpsc::channel();
+        // On a thread of its own, so that a hang fails the test instead of stalling it.
+        std::thread::spawn(move || {
+            let chunks = 12;
+            let sweeps = Sweeps::new(chunks, &[0, chunks], 2);
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                std::thread::scope(|scope| {
+                    let sweeps = &sweeps;
+                    scope.spawn(move || sweeps.sweep(1, |_, _| panic!("a task fails")));
+                    // Slow tasks, so that sweeper 1 surely claims its first task meanwhile.
+                    scope.spawn(move || sweeps.sweep(0, |_, _| std::thread::sleep(std::time::Duration::from_millis(2))));
+                })
+            }));
+            done.send(result.is_err()).ok();
+        });
+        let panicked = outcome.recv_timeout(std::time::Duration::from_secs(30)).expect("the partner still waited 30 s after the panic");
+        assert!(panicked, "the panic did not reach the caller");
     }
 
     // Reference: the rules of the module documentation, on real threads with uneven task
