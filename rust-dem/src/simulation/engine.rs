@@ -12,9 +12,10 @@
 //! force, torque and velocity entries of its chunk and the next one, which hold every partner
 //! of its pairs (see [`crate::neighbour`]); the chunks depend only on the particles, never on
 //! the thread count. The threads sweep the chunks towards each other and never run two tasks
-//! that share a chunk at once ([`super::chunk_sweeps`]; checked in debug builds). Forces are summed in an order fixed by the storage order and the
-//! chunking (each even task before its odd neighbours), so a run gives the same bits with any
-//! number of threads, from run to run, and with or without the fused drift.
+//! that share a chunk at once ([`super::chunk_sweeps`]; checked in test and debug builds).
+//! Forces are summed in an order fixed by the storage order and the chunking (each even task
+//! before its odd neighbours), so a run gives the same bits with any number of threads, from
+//! run to run, and with or without the fused drift.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
