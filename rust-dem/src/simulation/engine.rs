@@ -148,21 +148,20 @@ impl TaskContext<'_> {
     }
 
     fn run(&self, task: ChunkTask) -> TaskResult {
-        let ChunkTask { slices, .. } = task;
-        let PassSlices { position, velocity, angular_velocity, force, torque, tangential, rolling, reach_flags } = slices;
+        let ChunkTask { mut slices, .. } = task;
         let mut result = TaskResult::default();
-        let range = task.base..task.base + force.len();
+        let range = task.base..task.base + slices.force.len();
         if task.drift {
             let drift_inputs = DriftInputs {
-                force,
-                torque,
+                force: slices.force,
+                torque: slices.torque,
                 masses: self.masses(range.clone()),
                 reference: &self.reference[range.clone()],
             };
             result.drift = kick_drift_range(
-                position,
-                velocity,
-                angular_velocity,
+                slices.position,
+                slices.velocity,
+                slices.angular_velocity,
                 &drift_inputs,
                 0.5 * self.dt,
                 self.dt,
@@ -171,30 +170,19 @@ impl TaskContext<'_> {
         }
         if !task.kick_only {
             if task.reset {
-                reset_forces(force, task.external_force);
-                reset_forces(torque, task.external_torque);
+                reset_forces(slices.force, task.external_force);
+                reset_forces(slices.torque, task.external_torque);
             }
             let owners = self.chunk_start[task.chunk] as usize..self.chunk_start[task.chunk + 1] as usize;
-            let pairs = self.pair_pass.run(
-                owners.clone(),
-                task.base,
-                position,
-                velocity,
-                angular_velocity,
-                force,
-                torque,
-                tangential,
-                rolling,
-                reach_flags,
-            );
+            let pairs = self.pair_pass.run(owners.clone(), task.base, &mut slices);
             let walls = self.wall_pass.run(
                 owners,
                 task.base,
-                position,
-                velocity,
-                angular_velocity,
-                force,
-                torque,
+                slices.position,
+                slices.velocity,
+                slices.angular_velocity,
+                slices.force,
+                slices.torque,
                 task.wall_old,
                 task.wall_new,
             );
@@ -202,15 +190,15 @@ impl TaskContext<'_> {
         }
         if let (true, Some((half_dt, gravity))) = (task.kick || task.kick_only, self.kick) {
             let kick_inputs = DriftInputs {
-                force,
-                torque,
+                force: slices.force,
+                torque: slices.torque,
                 masses: self.masses(range.clone()),
                 reference: &self.reference[range],
             };
             let (finite, next) = kick_and_predict_range(
-                position,
-                velocity,
-                angular_velocity,
+                slices.position,
+                slices.velocity,
+                slices.angular_velocity,
                 &kick_inputs,
                 half_dt,
                 self.dt,

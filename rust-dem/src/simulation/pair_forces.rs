@@ -9,6 +9,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::chunk_sweeps::PassSlices;
 use crate::contact::normal_hertz::hertz_normal_force;
 use crate::contact::tangential_mindlin::mindlin_tangential_force;
 use crate::contact::{ContactGeometry, ContactHistory, ContactModel, NormalModel, PairTable, RollingModel, TangentialModel};
@@ -106,26 +107,16 @@ pub struct PairPass<'a> {
 }
 
 impl PairPass<'_> {
-    /// Accumulates the contact forces of the pairs owned by `owners` into `force` / `torque`,
-    /// whose entry 0 is particle `base` (as for `position` / `velocity` / `angular_velocity`,
-    /// which must cover every partner); `tangential` / `rolling` hold the history of exactly these pairs (`rolling`
-    /// may be empty when no rolling history is kept); `reach_flags` are these pairs' entries of
+    /// Accumulates the contact forces of the pairs owned by `owners` into the task's `force` /
+    /// `torque` (its [`PassSlices`]), whose entry 0 is particle `base` (as for `position` /
+    /// `velocity` / `angular_velocity`, which must cover every partner); `tangential` / `rolling`
+    /// hold the history of exactly these pairs (`rolling` may be empty when no rolling history is
+    /// kept); `reach_flags` are these pairs' entries of
     /// [`crate::neighbour::NeighbourList::reach_flags`] (kept up to date by the multi-lane path,
     /// the only one that reads them). Returns the largest overlap.
-    #[allow(clippy::too_many_arguments)]
-    pub fn run(
-        &self,
-        owners: std::ops::Range<usize>,
-        base: usize,
-        position: &[Vector3<f64>],
-        velocity: &[Vector3<f64>],
-        angular_velocity: &[Vector3<f64>],
-        force: &mut [Vector3<f64>],
-        torque: &mut [Vector3<f64>],
-        tangential: &mut [Vector3<f64>],
-        rolling: &mut [Vector3<f64>],
-        reach_flags: &mut [u8],
-    ) -> OverlapRecord {
+    pub(super) fn run(&self, owners: std::ops::Range<usize>, base: usize, slices: &mut PassSlices) -> OverlapRecord {
+        let PassSlices { position, velocity, angular_velocity, force, torque, tangential, rolling, reach_flags } = slices;
+        let (position, velocity, angular_velocity) = (&**position, &**velocity, &**angular_velocity);
         let plain = self.model.normal == NormalModel::Hertz
             && self.model.tangential == TangentialModel::Mindlin
             && self.model.rolling == RollingModel::None
