@@ -140,6 +140,35 @@ def test_unknown_choice_or_range(foam, case, body, entry, valid):
     assert valid in message
 
 
+PARTICLES = """materials
+{
+    glass { density 2500; youngsModulus 5e6; poissonRatio 0.25; restitution 0.9; friction 0.3; }
+}
+particles { bed { type lattice; box (0.01 0.01 0) (0.05 0.05 0.01); diameter 0.004; } }
+"""
+
+
+@pytest.mark.parametrize(
+    "body, entry, valid",
+    [
+        ("overlapLimit 0;\n", "'overlapLimit' is 0", "Valid: 0 < overlapLimit <= 1"),
+        ("overlapLimit 1.5;\n", "'overlapLimit' is 1.5", "Valid: 0 < overlapLimit <= 1"),
+        ("initialOverlapTolerance -0.01;\n", "'initialOverlapTolerance' is -0.01",
+         "Valid: 0 <= initialOverlapTolerance < 1"),
+        ("initialOverlapTolerance 1;\n", "'initialOverlapTolerance' is 1",
+         "Valid: 0 <= initialOverlapTolerance < 1"),
+    ],
+    ids=["overlapLimit-zero", "overlapLimit-above-one", "initialOverlapTolerance-negative",
+         "initialOverlapTolerance-one"],
+)
+def test_overlap_settings_out_of_range(foam, case, body, entry, valid):
+    write_dem_properties(case, "coupling off;\n" + body + PARTICLES)
+    message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
+    assert "constant/demProperties" in message
+    assert entry in message
+    assert valid in message
+
+
 def test_settings_in_effect_are_printed(foam, case):
     """Only `coupling` given: every other setting shows its default."""
     write_dem_properties(case, "coupling off;\n")

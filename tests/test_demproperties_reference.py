@@ -166,7 +166,7 @@ def same_value(printed, documented):
 def test_printed_settings_are_documented_with_their_defaults(run_with, reference):
     log = run_with(dem_properties(), expect_failure=False)
     printed = printed_settings(log, "DEM coupling settings")
-    printed.update(printed_settings(log, "DEM particle settings", last="forces"))
+    printed.update(printed_settings(log, "DEM particle settings", last="overlapLimit"))
     missing = sorted(set(printed) - set(reference))
     assert not missing, f"printed at start-up but not in {REFERENCE}: {missing}"
 
@@ -185,7 +185,8 @@ def test_printed_settings_are_documented_with_their_defaults(run_with, reference
     # the entries with a plain default that the solver prints
     assert {"voidFractionModel", "voidFractionMin", "interpolation", "demTimeStepFraction",
             "smoothing.type", "smoothing.length", "normalModel", "tangentialModel",
-            "rollingModel", "dragModel", "forces"} <= set(compared), compared
+            "rollingModel", "dragModel", "forces", "initialOverlapTolerance",
+            "overlapLimit"} <= set(compared), compared
 
 
 def bad_name_input(name):

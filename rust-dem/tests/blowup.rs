@@ -242,3 +242,102 @@ fn unknown_model_lists_the_choices() {
         .to_string();
     assert!(text.contains("blow_up_overlap"), "{text}");
 }
+
+/// Two 2 mm beads of E = 3 MPa (cases/fluidizedBed's modulus) meeting head-on at `speed`.
+fn head_on(youngs_modulus: f64, speed: f64) -> Simulation {
+    let soft = Material {
+        youngs_modulus,
+        ..glass()
+    };
+    let settings = DemSettings {
+        materials: vec![soft],
+        gravity: Vector3::zeros(),
+        ..DemSettings::default()
+    };
+    let half = Vector3::new(0.5 * speed, 0.0, 0.0);
+    let particles = [
+        InitialParticle {
+            velocity: half,
+            ..InitialParticle::at_rest(Vector3::new(-1.05e-3, 0.0, 0.0), 1.0e-3)
+        },
+        InitialParticle {
+            velocity: -half,
+            ..InitialParticle::at_rest(Vector3::new(1.05e-3, 0.0, 0.0), 1.0e-3)
+        },
+    ];
+    Simulation::new(settings, &particles, Walls::default()).unwrap()
+}
+
+/// The number before " Pa" that follows `after` in `text`.
+fn pascals_after(text: &str, after: &str) -> f64 {
+    let rest = &text[text
+        .find(after)
+        .unwrap_or_else(|| panic!("no '{after}' in {text}"))
+        + after.len()..];
+    rest[..rest.find(" Pa").unwrap()].trim().parse().unwrap()
+}
+
+#[test]
+fn too_soft_for_the_speed_names_the_modulus_that_holds() {
+    // Reference: Hertz theory. At E = 3 MPa a head-on impact of 2 mm beads at 4 m/s overlaps
+    // (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) = 0.17 of the diameter elastically, above the limit
+    // 0.1, whatever the time step: the message must say so, and the modulus it names must hold.
+    let steps = 20_000;
+    let mut soft = head_on(3e6, 4.0);
+    // A step that resolves the collision (about 35 steps): the overlap is the law's own.
+    soft.set_time_step(0.05 * soft.rayleigh_time()).unwrap();
+    let text = soft.run(steps).unwrap_err().to_string();
+    assert!(
+        text.contains("too soft for its speed") && text.contains("youngsModulus"),
+        "{text}"
+    );
+    assert!(
+        text.contains("overlapLimit") && text.contains("does not help"),
+        "{text}"
+    );
+    // Half the step stops the same way: the cause is not the step.
+    let mut halved = head_on(3e6, 4.0);
+    halved.set_time_step(0.5 * halved.time_step()).unwrap();
+    let halved_text = halved.run(2 * steps).unwrap_err().to_string();
+    assert!(
+        halved_text.contains("too soft for its speed"),
+        "{halved_text}"
+    );
+    // The named modulus: below the elastic Hertz requirement for 4 m/s (E* = E / (2 (1 - nu^2))
+    // for two equal beads, m* = m / 2, R* = r / 2, largest overlap 0.1 d), as the dashpot takes
+    // energy on the way in; and it must be the modulus that holds: 10 % stiffer keeps the
+    // impact below the limit all the way, 10 % softer does not.
+    let named = pascals_after(&text, "times, to");
+    let (radius, nu) = (1.0e-3f64, glass().poisson_ratio);
+    let mass = glass().density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+    let limit_overlap = 0.1 * 2.0 * radius;
+    let effective =
+        15.0 * (mass / 2.0) * 16.0 / (16.0 * (radius / 2.0).sqrt() * limit_overlap.powf(2.5));
+    let elastic = effective * 2.0 * (1.0 - nu * nu);
+    assert!(
+        named < elastic && named > 0.3 * elastic,
+        "named {named:e} Pa, elastic {elastic:e} Pa"
+    );
+    let largest = |youngs_modulus: f64| {
+        let mut run = head_on(youngs_modulus, 4.0);
+        run.set_time_step(0.05 * run.rayleigh_time()).unwrap();
+        let mut largest = 0.0f64;
+        for _ in 0..steps {
+            if run.run(1).is_err() {
+                return f64::INFINITY;
+            }
+            largest = largest.max(run.max_overlap_ratio());
+        }
+        largest
+    };
+    let stiffer = largest(1.1 * named);
+    assert!(
+        stiffer < 0.1 && stiffer > 0.08,
+        "largest overlap {stiffer} at 1.1 x {named:e} Pa"
+    );
+    let softer = largest(0.9 * named);
+    assert!(
+        softer > 0.1,
+        "largest overlap {softer} at 0.9 x {named:e} Pa"
+    );
+}

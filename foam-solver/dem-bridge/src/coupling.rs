@@ -332,7 +332,7 @@ mod tests {
         FillEntry, FillMethod, FluidForce, Interpolation, MaterialEntry, NormalModel, RollingModel,
         SmoothingType, TangentialModel, WallEntry,
     };
-    use crate::settings::default_settings;
+    use crate::settings::{default_overlap_limits, default_settings};
     use nalgebra::Vector3;
     use rust_dem::coupling::mesh_builder::{box_mesh, BoxMeshSpec};
 
@@ -383,6 +383,7 @@ mod tests {
             rolling_model: RollingModel::None,
             drag_model: DragModel::DiFelice,
             forces: vec![FluidForce::PressureGradient, FluidForce::ViscousStress],
+            overlap: default_overlap_limits(),
         }
     }
 

@@ -16,7 +16,7 @@ mod particle_setup;
 mod settings;
 
 pub use coupling::{new_coupling, version, BridgeError, Coupling};
-pub use settings::{choice_names, default_settings};
+pub use settings::{choice_names, default_overlap_limits, default_settings};
 
 /// The declarations cxx turns into `target/cxxbridge/dem-bridge/src/lib.rs.h` (namespace `dem`).
 // The C++ side passes the patch list as a rust::Vec, which the bridge declares as &Vec.
@@ -253,6 +253,17 @@ pub mod ffi {
         pub drag_model: DragModel,
         /// `forces`: the fluid forces on particles besides drag.
         pub forces: Vec<FluidForce>,
+        /// `initialOverlapTolerance` and `overlapLimit`.
+        pub overlap: OverlapLimits,
+    }
+
+    /// The overlap checks of demProperties, as fractions of the (smaller) diameter.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct OverlapLimits {
+        /// `initialOverlapTolerance`: the largest overlap allowed among the initial particles.
+        pub initial_tolerance: f64,
+        /// `overlapLimit`: the overlap that stops the run as unstable.
+        pub limit: f64,
     }
 
     /// One boundary patch of the mesh.
@@ -443,6 +454,9 @@ pub mod ffi {
 
         /// The defaults of the coupling settings.
         fn default_settings() -> CouplingSettings;
+
+        /// The defaults of the overlap checks.
+        fn default_overlap_limits() -> OverlapLimits;
 
         /// The bridge's crate name and version, e.g. "dem-bridge 0.1.0", for the start-up log.
         fn version() -> String;

@@ -74,6 +74,8 @@ pub fn dem_settings(setup: &ParticleSetup) -> Result<DemSettings, BridgeError> {
         tangential_model: tangential_model_name(setup.tangential_model).into(),
         rolling_model: rolling_model_name(setup.rolling_model).into(),
         materials,
+        initial_overlap_tolerance: setup.overlap.initial_tolerance,
+        blow_up_overlap: setup.overlap.limit,
         ..DemSettings::default()
     })
 }

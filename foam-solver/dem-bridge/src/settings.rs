@@ -7,6 +7,7 @@ use rust_dem::contact::{NormalModel, RollingModel, TangentialModel};
 use rust_dem::coupling::drag::DragModel;
 use rust_dem::coupling::void_fraction::VoidFractionModel;
 use rust_dem::coupling::{InterpolationScheme, Smoothing};
+use rust_dem::simulation::DemSettings;
 
 use crate::ffi;
 
@@ -120,6 +121,15 @@ pub(crate) fn cfd_dem_settings(
         dem_time_step_fraction: settings.dem_time_step_fraction,
         drag: drag_model(drag),
         forces: forces.iter().map(|f| fluid_force(*f)).collect(),
+    }
+}
+
+/// The defaults of the overlap checks (rust-dem's [`DemSettings::default`]).
+pub fn default_overlap_limits() -> ffi::OverlapLimits {
+    let defaults = DemSettings::default();
+    ffi::OverlapLimits {
+        initial_tolerance: defaults.initial_overlap_tolerance,
+        limit: defaults.blow_up_overlap,
     }
 }
 

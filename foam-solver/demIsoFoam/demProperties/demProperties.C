@@ -191,7 +191,9 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
             "tangentialModel",
             "rollingModel",
             "dragModel",
-            "forces"
+            "forces",
+            "initialOverlapTolerance",
+            "overlapLimit"
         }
     );
 
@@ -520,6 +522,37 @@ void Foam::demProperties::readParticles
         }
         setup_.forces.push_back(static_cast<dem::FluidForce>(index));
     }
+
+    const dem::OverlapLimits overlapDefaults
+    (
+        demBridge::call
+        (
+            "reading the overlap defaults",
+            []() { return dem::default_overlap_limits(); }
+        )
+    );
+    setup_.overlap.initial_tolerance = readBounded
+    (
+        dict,
+        "initialOverlapTolerance",
+        overlapDefaults.initial_tolerance,
+        -VSMALL,    // 0 itself is valid: no overlap at all
+        1,
+        false,
+        "0 <= initialOverlapTolerance < 1 (the largest overlap among the"
+        " initial particles, as a fraction of the smaller diameter)"
+    );
+    setup_.overlap.limit = readBounded
+    (
+        dict,
+        "overlapLimit",
+        overlapDefaults.limit,
+        0,
+        1,
+        true,
+        "0 < overlapLimit <= 1 (the overlap that stops the run as unstable, as"
+        " a fraction of the smaller diameter)"
+    );
 }
 
 
@@ -581,7 +614,9 @@ void Foam::demProperties::print(Ostream& os) const
         << choiceName(dem::Choice::RollingModel, setup_.rolling_model) << nl
         << "    dragModel            "
         << choiceName(dem::Choice::DragModel, setup_.drag_model) << nl
-        << "    forces               drag " << forces << nl;
+        << "    forces               drag " << forces << nl
+        << "    initialOverlapTolerance " << setup_.overlap.initial_tolerance << nl
+        << "    overlapLimit         " << setup_.overlap.limit << nl;
 }
 
 

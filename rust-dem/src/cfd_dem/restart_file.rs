@@ -250,13 +250,24 @@ impl CfdDem {
         .map_err(in_dem("particle restart"))?;
         let state: StateRead = bincode::deserialize(payload)
             .map_err(|e| fail(format!("cannot decode the state: {e}")))?;
-        let simulation = Simulation::from_restart_state(state.simulation);
+        let mut simulation = Simulation::from_restart_state(state.simulation);
         let mut differences = settings_differences(&state.settings, &SettingsRecord::of(&settings));
         differences.extend(dem_differences(
             simulation.settings(),
             requested,
             material_names,
         ));
+        // A check, not physics: the value given now applies (e.g. raised to get past a stop).
+        differ(
+            &mut differences,
+            "overlapLimit".into(),
+            simulation.settings().blow_up_overlap.to_string(),
+            requested.blow_up_overlap.to_string(),
+            true,
+        );
+        simulation
+            .set_overlap_limit(requested.blow_up_overlap)
+            .map_err(in_dem("constant/demProperties"))?;
         let mut cfd_dem = Self::new(settings, simulation, mesh)?;
         if let Some(lagged) = state.lagged {
             let n = cfd_dem.particle_count();

@@ -9,6 +9,7 @@
 //! Not included: cohesion, adhesion (JKR), plasticity, twisting resistance.
 
 pub mod contact_model;
+pub mod hertz_impact;
 pub mod material;
 pub mod normal_hertz;
 pub mod restitution_calibration;
@@ -20,6 +21,7 @@ pub use contact_model::{
     rolling_inertia_of_pair, ContactForces, ContactGeometry, ContactHistory, ContactLaw,
     ContactModel, NormalModel, RollingModel, TangentialModel,
 };
+pub use hertz_impact::HertzImpact;
 pub use material::{damping_factor_from_restitution, Material, PairProps, PairTable};
 pub use restitution_calibration::{
     calibrated_damping_factor, hertz_restitution, RestitutionDamping,

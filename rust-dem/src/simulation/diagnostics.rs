@@ -73,6 +73,20 @@ impl Simulation {
         self.rayleigh_time
     }
 
+    /// Sets the overlap / diameter above which the run stops (`blow_up_overlap`), e.g. a new
+    /// value given for a restart. Must lie in (0, 1].
+    pub fn set_overlap_limit(&mut self, limit: f64) -> crate::error::DemResult<()> {
+        if !(limit > 0.0 && limit <= 1.0) {
+            return Err(crate::error::DemError::InvalidEntry {
+                entry: "blow_up_overlap".into(),
+                value: format!("{limit}"),
+                valid: "must lie in (0, 1] (fraction of the diameter, default 0.1)".into(),
+            });
+        }
+        self.settings.blow_up_overlap = limit;
+        Ok(())
+    }
+
     /// Sets the time step (s), e.g. to sub-step a fluid step exactly. Must be finite and > 0; it
     /// is not limited to the Rayleigh time (the run stops with a blow-up error if it is unstable).
     pub fn set_time_step(&mut self, dt: f64) -> crate::error::DemResult<()> {

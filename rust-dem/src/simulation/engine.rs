@@ -27,9 +27,9 @@ use super::pair_forces::{OverlapRecord, PairPass, ParticleView, UniformSpheres};
 use super::settings::DemSettings;
 use super::wall_candidates::WallCandidates;
 use super::wall_forces::{
-    describe_wall, for_each_wall_contact, wall_speed, WallHistoryEntry, WallPass,
+    describe_wall, for_each_wall_contact, wall_motion, WallHistoryEntry, WallPass,
 };
-use crate::contact::{ContactModel, PairTable, RollingModel};
+use crate::contact::{ContactModel, HertzImpact, PairTable, RollingModel};
 use crate::error::{DemError, DemResult};
 use crate::init::InitialParticle;
 use crate::integrate::time_step::minimum_rayleigh_time;
@@ -40,6 +40,10 @@ use crate::integrate::{
 use crate::neighbour::NeighbourList;
 use crate::particles::ParticleStore;
 use crate::walls::Walls;
+
+/// DEM steps an elastic collision must last for velocity Verlet to resolve its largest overlap
+/// (to a few per cent); fewer mean the step, not the stiffness, made the overlap.
+const RESOLVED_COLLISION_STEPS: f64 = 10.0;
 
 /// A soft-sphere DEM simulation.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -742,65 +746,111 @@ impl Simulation {
         total.finite
     }
 
+    /// The error of an overlap above the limit, with its likely cause told apart from the
+    /// elastic Hertz impact at the measured speed: a collision the step resolves but that
+    /// overlaps too much is too soft for its speed (the Young's modulus that would keep it below
+    /// the limit is named); one lasting few steps is a time step too large.
     fn overlap_error(&self) -> DemError {
         let r = self.last_overlap;
         let s = &self.store;
         let i = r.index;
-        let dt_ratio = self.dt / self.rayleigh_time;
-        let (what, cause) = match (r.partner, r.wall) {
+        let limit = self.settings.blow_up_overlap;
+        let diameter = 2.0 * s.radius[i];
+        let (what, impact, speed, partner_material, wall_note) = match (r.partner, r.wall) {
             (Some(j), _) => {
-                let speed = (s.velocity[i] - s.velocity[j]).norm();
-                (
-                    format!(
-                        "overlap with particle {} is {:.3} of the diameter, above the limit {}",
-                        s.id[j], r.ratio, self.settings.blow_up_overlap
-                    ),
-                    format!(
-                        "time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time {:.3e} s; \
-                         chi <= 0.2 is safe) or particles too fast (relative speed {:.3e} m/s moves \
-                         {:.3} of a diameter per step)",
-                        self.dt,
-                        dt_ratio,
-                        self.rayleigh_time,
-                        speed,
-                        speed * self.dt / (2.0 * s.radius[i])
-                    ),
-                )
+                let props = self.table.pair(s.material[i], s.material[j]);
+                let impact = HertzImpact {
+                    effective_youngs_modulus: props.effective_youngs_modulus,
+                    effective_radius: s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]),
+                    effective_mass: s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]),
+                    damping_factor: props.damping_factor,
+                };
+                let what = format!(
+                    "overlap with particle {} is {:.3} of the diameter, above the limit {limit}",
+                    s.id[j], r.ratio
+                );
+                // The approach rate along the line of centres.
+                let normal = (s.position[j] - s.position[i]).normalize();
+                let speed = (s.velocity[i] - s.velocity[j]).dot(&normal);
+                (what, impact, speed, s.material[j], None)
             }
             (None, wall) => {
                 let wall = wall.unwrap_or(0);
-                let wall_speed = wall_speed(&self.walls, wall);
-                let cause = if wall_speed * self.dt > 0.01 * 2.0 * s.radius[i] {
-                    format!(
-                        "walls moving too fast ({} moves at {:.3e} m/s, {:.3} of a diameter per \
-                         step) or time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time)",
-                        describe_wall(&self.walls, wall),
-                        wall_speed,
-                        wall_speed * self.dt / (2.0 * s.radius[i]),
-                        self.dt,
-                        dt_ratio
-                    )
-                } else {
-                    format!(
-                        "time step too large (dt = {:.3e} s = {:.2} x the Rayleigh time {:.3e} s; \
-                         chi <= 0.2 is safe) or particle too fast ({:.3e} m/s)",
-                        self.dt,
-                        dt_ratio,
-                        self.rayleigh_time,
-                        s.velocity[i].norm()
-                    )
+                let (wall_velocity, wall_material) =
+                    wall_motion(&self.walls, wall).unwrap_or((Vector3::zeros(), s.material[i]));
+                let props = self.table.pair(s.material[i], wall_material);
+                let impact = HertzImpact {
+                    effective_youngs_modulus: props.effective_youngs_modulus,
+                    effective_radius: s.radius[i],
+                    effective_mass: s.mass[i],
+                    damping_factor: props.damping_factor,
                 };
-                (
+                let what = format!(
+                    "overlap with {} is {:.3} of the diameter, above the limit {limit}",
+                    describe_wall(&self.walls, wall),
+                    r.ratio
+                );
+                let wall_speed = wall_velocity.norm();
+                let note = (wall_speed * self.dt > 0.01 * diameter).then(|| {
                     format!(
-                        "overlap with {} is {:.3} of the diameter, above the limit {}",
-                        describe_wall(&self.walls, wall),
-                        r.ratio,
-                        self.settings.blow_up_overlap
-                    ),
-                    cause,
-                )
+                        "walls moving too fast (this one moves {:.3} of a diameter per step, \
+                         {wall_speed:.3e} m/s), or ",
+                        wall_speed * self.dt / diameter
+                    )
+                });
+                // The wall's normal is not kept: the whole relative speed, an upper bound.
+                let speed = (s.velocity[i] - wall_velocity).norm();
+                (what, impact, speed, wall_material, note)
             }
         };
+        let collision = impact.follow(r.ratio * diameter, speed);
+        let approach = collision.approach_speed;
+        let reached = collision.max_overlap / diameter;
+        let duration = 2.0 * collision.compression_time;
+        let steps = duration / self.dt;
+        let chi = self.dt / self.rayleigh_time;
+        let resolved = steps >= RESOLVED_COLLISION_STEPS;
+        let time_step = format!(
+            "time step too large for the collision: an impact at {approach:.3e} m/s lasts \
+             {:.3e} s, {steps:.1} steps of dt = {:.3e} s ({chi:.3} x the Rayleigh time {:.3e} s), \
+             and at least {RESOLVED_COLLISION_STEPS} are needed: lower demTimeStepFraction to \
+             {:.3} or less",
+            duration,
+            self.dt,
+            self.rayleigh_time,
+            chi * steps / RESOLVED_COLLISION_STEPS
+        );
+        let mut cause = wall_note.unwrap_or_default();
+        // The collision followed on its own with the contact law: if it goes beyond the limit,
+        // the stiffness is the cause (with a resolving step, the only one).
+        if reached > limit {
+            let factor = HertzImpact::stiffening_for(reached, limit);
+            let material = |m: u16| &self.settings.materials[m as usize];
+            let youngs = material(s.material[i])
+                .youngs_modulus
+                .max(material(partner_material).youngs_modulus)
+                * factor;
+            cause.push_str(&format!(
+                "the contact is too soft for its speed: this collision, begun at {approach:.3e} \
+                 m/s, reaches {reached:.3} of the diameter under the contact law at the \
+                 effective modulus E* = {:.3e} Pa. \
+                 Raise the Young's modulus (youngsModulus) of the materials in contact \
+                 {factor:.3} times, to {youngs:.3e} Pa, to keep such an impact below {limit} of \
+                 the diameter (the DEM step shrinks as E^-0.4), or raise the limit \
+                 (overlapLimit), or slow the particles",
+                impact.effective_youngs_modulus
+            ));
+            if resolved {
+                cause.push_str(&format!(
+                    "; the time step resolves the collision in {steps:.0} steps, so a smaller \
+                     step does not help"
+                ));
+            } else {
+                cause.push_str(&format!("; and the {time_step}"));
+            }
+        } else {
+            cause.push_str(&time_step);
+        }
         DemError::BlowUp {
             step: self.step,
             time: self.time,

@@ -46,15 +46,16 @@ pub fn for_each_wall_contact(
     }
 }
 
-/// Speed of wall `index` (planes first, then meshes), m/s; 0 for an unknown index.
-pub fn wall_speed(walls: &Walls, index: usize) -> f64 {
+/// Velocity (m/s) and material of wall `index` (planes first, then meshes); `None` for an
+/// unknown index.
+pub fn wall_motion(walls: &Walls, index: usize) -> Option<(Vector3<f64>, u16)> {
     if let Some(p) = walls.planes.get(index) {
-        return p.velocity.norm();
+        return Some((p.velocity, p.material));
     }
     walls
         .meshes
         .get(index.wrapping_sub(walls.planes.len()))
-        .map_or(0.0, |m| m.velocity.norm())
+        .map(|m| (m.velocity, m.material))
 }
 
 /// Description of wall `index` for messages.
