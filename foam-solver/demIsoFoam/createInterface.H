@@ -69,3 +69,53 @@ if (twoPhase)
             << nl << endl;
     }
 }
+
+// Settings that cost without effect: interface capturing with no interface
+// (the same phase everywhere and at every fixed-value patch), and alpha
+// solver settings in a single-phase case
+if (twoPhase)
+{
+    const volScalarField& alpha1 = mixturePtr->alpha1();
+    const scalar alphaMin = gMin(alpha1.primitiveField());
+    const scalar alphaMax = gMax(alpha1.primitiveField());
+    bool sameEverywhere = alphaMax - alphaMin < 1e-12;
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& patchAlpha = alpha1.boundaryField()[patchi];
+        if (patchAlpha.fixesValue())
+        {
+            forAll(patchAlpha, facei)
+            {
+                if (mag(patchAlpha[facei] - alphaMin) > 1e-12)
+                {
+                    sameEverywhere = false;
+                }
+            }
+        }
+    }
+    if (returnReduce(sameEverywhere, andOp<bool>()))
+    {
+        WarningInFunction
+            << alpha1.name() << " is " << alphaMin << " in every cell and at"
+            << " every fixed-value patch: there is no interface, and the"
+            << " interface capturing (" << interfaceMethod << ") and the"
+            << " surface tension compute nothing. Without `phases` in"
+            << " constant/transportProperties the case runs single-phase and"
+            << " skips them" << nl << endl;
+    }
+}
+else
+{
+    const dictionary& solvers =
+        mesh.solutionDict().subOrEmptyDict("solvers");
+    for (const word& key : solvers.toc())
+    {
+        if (key.find("alpha") == 0)
+        {
+            WarningInFunction
+                << "system/fvSolution: solvers/" << key << " (interface"
+                << " capturing) is not used: constant/transportProperties has"
+                << " no `phases`, so the case is single-phase" << nl << endl;
+        }
+    }
+}

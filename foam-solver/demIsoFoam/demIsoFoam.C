@@ -88,6 +88,7 @@ Description
 #include "CorrectPhi.H"
 #include "zeroGradientFvPatchFields.H"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -136,6 +137,7 @@ int main(int argc, char *argv[])
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
     Info<< "\nStarting time loop\n" << endl;
+    const auto loopStart = std::chrono::steady_clock::now();
 
     while (runTime.run())
     {
@@ -198,15 +200,32 @@ int main(int argc, char *argv[])
 
         #include "stabilityCheck.H"
 
+        const auto writeStart = std::chrono::steady_clock::now();
         runTime.write();
         if (runTime.writeTime())
         {
             lastWrittenTime = runTime.timeName();
         }
         cloud.write();
+        cloud.addOutputSeconds
+        (
+            std::chrono::duration<double>
+            (
+                std::chrono::steady_clock::now() - writeStart
+            ).count()
+        );
 
         runTime.printExecutionTime(Info);
     }
+
+    cloud.printCosts
+    (
+        Info,
+        std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - loopStart
+        ).count()
+    );
 
     Info<< "End\n" << endl;
 

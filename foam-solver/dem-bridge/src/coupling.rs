@@ -306,6 +306,13 @@ impl Coupling {
     }
 
     /// See the bridge declaration.
+    pub fn setting_advice(&self) -> Vec<String> {
+        self.cfd_dem
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.setting_advice())
+    }
+
+    /// The particle count and the Rayleigh time, for the start-up log.
     pub fn describe(&self) -> String {
         self.cfd_dem.as_ref().map_or_else(
             || "    particles            none\n".to_string(),

@@ -449,6 +449,11 @@ pub mod ffi {
         /// The particle count and the Rayleigh time, one per line, for the start-up log.
         fn describe(self: &Coupling) -> String;
 
+        /// Start-up advice on the settings for this mesh and these particles (after
+        /// `set_particles`): settings that cost without effect here, cell sizes where the drag
+        /// needs smoothing. Each names its demProperties entry; empty when there is none.
+        fn setting_advice(self: &Coupling) -> Vec<String>;
+
         /// The valid names of `choice`, in the order of its enum's variants.
         fn choice_names(choice: Choice) -> Vec<String>;
 

@@ -15,6 +15,7 @@ License
 #include "volPointInterpolation.H"
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 // * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
@@ -101,6 +102,7 @@ Foam::demCloud::demCloud
     ),
     report_(),
     stages_(),
+    costs_(Zero),
     stepClock_(std::chrono::steady_clock::now()),
     particleWriteIndex_
     (
@@ -318,6 +320,22 @@ bool Foam::demCloud::start()
     }
     Info<< endl;
 
+    const rust::Vec<rust::String> advice
+    (
+        demBridge::call
+        (
+            "checking the settings",
+            [&]() { return coupling_->setting_advice(); }
+        )
+    );
+    for (const rust::String& line : advice)
+    {
+        WarningInFunction
+            << properties_.file().c_str() << ": " << std::string(line).c_str()
+            << nl
+            << endl;
+    }
+
     const dem::VoidFractionRange mapped = demBridge::call
     (
         "mapping the initial particles",
@@ -483,6 +501,15 @@ void Foam::demCloud::evolve
 
 void Foam::demCloud::write()
 {
+    // This step's stages (the particle ones are zero without particles)
+    const dem::StepReport& r = report_;
+    costs_[0] += r.dem_seconds;
+    costs_[1] += r.mapping_seconds;
+    costs_[2] += r.smoothing_seconds;
+    costs_[3] += stages_.seconds(demStageTimes::projection);
+    costs_[4] += stages_.seconds(demStageTimes::interface);
+    costs_[5] += stages_.seconds(demStageTimes::fluid);
+
     if (!hasParticles())
     {
         return;
@@ -514,6 +541,38 @@ void Foam::demCloud::write()
             runTime.writeTime() ? restartFile() : fileName()
         );
     }
+}
+
+
+void Foam::demCloud::printCosts(Ostream& os, const scalar loopSeconds) const
+{
+    static const char* const names[] =
+    {
+        "DEM", "mapping", "smoothing", "projection", "interface", "fluid",
+        "output"
+    };
+    os  << "Wall time by stage (s, share of the time loop):" << nl;
+    scalar counted = 0;
+    char line[80];
+    forAll(costs_, i)
+    {
+        std::snprintf
+        (
+            line, sizeof(line), "    %-12s %12.2f %6.1f %%", names[i],
+            costs_[i], 100*costs_[i]/max(loopSeconds, VSMALL)
+        );
+        os  << line << nl;
+        counted += costs_[i];
+    }
+    const scalar rest = max(loopSeconds - counted, scalar(0));
+    std::snprintf
+    (
+        line, sizeof(line), "    %-12s %12.2f %6.1f %%", "other", rest,
+        100*rest/max(loopSeconds, VSMALL)
+    );
+    os  << line << nl;
+    std::snprintf(line, sizeof(line), "    %-12s %12.2f", "total", loopSeconds);
+    os  << line << nl << endl;
 }
 
 

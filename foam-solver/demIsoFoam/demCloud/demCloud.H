@@ -137,6 +137,9 @@ class demCloud
         //- demStats.dat (with particles only)
         autoPtr<functionObjects::writeFile> stats_;
 
+        //- Wall seconds of each stage summed over the run (costNames order)
+        FixedList<scalar, 7> costs_;
+
 
     // Private Member Functions
 
@@ -221,6 +224,14 @@ public:
         //- After runTime.write(): the demStats row, the particles at their
         //  output times and the restart state at the fluid's write times
         void write();
+
+        //- Add the wall seconds spent writing this step (fields, particles)
+        void addOutputSeconds(const scalar seconds) { costs_[6] += seconds; }
+
+        //- The share of the time loop's wall time taken by each stage: DEM,
+        //  mapping, smoothing, projection onto d(eps)/dt, interface, fluid,
+        //  output, and the rest
+        void printCosts(Ostream& os, const scalar loopSeconds) const;
 };
 
 

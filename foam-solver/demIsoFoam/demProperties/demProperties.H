@@ -214,6 +214,9 @@ public:
         //- The particle section for the Rust side (empty without particles)
         const dem::ParticleSetup& particleSetup() const { return setup_; }
 
+        //- The file read, relative to the case (for messages)
+        const fileName& file() const { return file_; }
+
         //- Print every setting in effect, defaults included
         void print(Ostream& os) const;
 };

@@ -32,6 +32,7 @@ use super::cfd_dem_error::{in_coupling, in_dem, CfdDemError, CfdDemResult};
 use super::cfd_dem_settings::CfdDemSettings;
 use super::fluid_force::FluidForce;
 use super::lagged_exchange::LaggedExchange;
+use super::setting_advice::SceneScales;
 use super::step_report::StepReport;
 use super::sub_steps::sub_step_count;
 use super::wall_force::{fluid_impulse, total_momentum, wall_force_from_momentum};
@@ -147,6 +148,16 @@ impl CfdDem {
     /// The number of mesh cells.
     pub fn n_cells(&self) -> usize {
         self.mesh_coupling.mesh().n_cells()
+    }
+
+    /// Start-up advice on the settings for this mesh and these particles (see
+    /// [`setting_advice`](super::setting_advice)); empty when there is nothing to say.
+    pub fn setting_advice(&self) -> Vec<String> {
+        let radii = &self.simulation.particles().radius;
+        SceneScales::of(self.mesh_coupling.mesh().cell_volumes(), radii)
+            .map_or_else(Vec::new, |scales| {
+                super::setting_advice(&self.settings, self.simulation.settings(), &scales)
+            })
     }
 
     /// Maps the particles where they are now: mapping, smoothing, bounding; adds the smoothing
