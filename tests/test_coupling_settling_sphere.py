@@ -10,6 +10,10 @@ speed is read from postProcessing/dem/0/demStats.dat (kinetic energy of the
 one particle: a falling sphere does not rotate), and checked against its
 mean-velocity columns.
 
+With coarseGraining k the sphere is a parcel of k d standing for k^3 real spheres of d: its
+weight and its drag (k^3 times a real sphere's at the same slip) both scale with k^3, so it
+must settle at the same terminal velocity, that of the real sphere.
+
 Coupling oneWay: the still water stays still, so the slip is the particle
 velocity (two-way, the water in the particle's cell would follow it). The
 buoyancy is the pressureGradient force -V_p grad p of the hydrostatic p.
@@ -20,6 +24,7 @@ import os
 import re
 
 import numpy as np
+import pytest
 
 from conftest import CASES
 from foam_case import copy_case, set_entry
@@ -46,6 +51,7 @@ boundary
 
 DEM_PROPERTIES = """FoamFile { version 2.0; format ascii; class dictionary; object demProperties; }
 coupling            oneWay;
+coarseGraining      K;
 voidFractionModel   divided;
 voidFractionMin     0.3;
 demTimeStepFraction 0.2;
@@ -60,7 +66,7 @@ particles
     one
     {
         type        lattice;
-        box         (0.0085 0.1885 0.0085) (0.0115 0.1915 0.0115);
+        box         BOX;
         diameter    0.002;
         count       1;
     }
@@ -90,9 +96,14 @@ def dallavalle_terminal_velocity():
     return 0.5 * (low + high)
 
 
-def test_sphere_reaches_the_di_felice_terminal_velocity(foam, tmp_path):
+@pytest.mark.parametrize("k", [1, 2], ids=["real", "coarseGraining2"])
+def test_sphere_reaches_the_di_felice_terminal_velocity(foam, tmp_path, k):
     case = copy_case(os.path.join(CASES, "particleDamBreak"), str(tmp_path / "case"))
-    for name, text in (("system/blockMeshDict", BLOCK_MESH), ("constant/demProperties", DEM_PROPERTIES),
+    # A box just larger than the parcel, centred at (0.01, 0.19, 0.01)
+    half = 0.5 * k * D + 0.0005
+    box = f"({0.01 - half} {0.19 - half} {0.01 - half}) ({0.01 + half} {0.19 + half} {0.01 + half})"
+    dem_properties = DEM_PROPERTIES.replace("BOX", box).replace("K;", f"{k};")
+    for name, text in (("system/blockMeshDict", BLOCK_MESH), ("constant/demProperties", dem_properties),
                        ("system/setFieldsDict", SET_FIELDS)):
         with open(os.path.join(case, name), "w") as handle:
             handle.write(text)
@@ -124,7 +135,7 @@ def test_sphere_reaches_the_di_felice_terminal_velocity(foam, tmp_path):
 
     table = np.loadtxt(os.path.join(case, "postProcessing", "dem", "0", "demStats.dat"))
     assert np.all(table[:, 1] == 1), "one particle"
-    mass = RHO_P * math.pi * D**3 / 6
+    mass = RHO_P * math.pi * (k * D)**3 / 6
     speed = np.sqrt(2 * table[:, 2] / mass)
     reference = dallavalle_terminal_velocity()
     # settled: the last 50 steps (0.05 s, > 1 relaxation time) change by < 0.1 %

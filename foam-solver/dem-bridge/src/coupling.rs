@@ -203,7 +203,12 @@ impl Coupling {
                 .collect();
             cfd_dem
         } else {
-            let simulation = new_simulation(setup, &mesh, Path::new(case_dir))?;
+            let simulation = new_simulation(
+                setup,
+                &mesh,
+                Path::new(case_dir),
+                self.settings.coarse_graining,
+            )?;
             CfdDem::new(settings, simulation, mesh).map_err(bridge("constant/demProperties"))?
         };
         self.cfd_dem = Some(cfd_dem);

@@ -171,6 +171,9 @@ pub mod ffi {
         pub dem_time_step_fraction: f64,
         /// `interpolation`.
         pub interpolation: Interpolation,
+        /// `coarseGraining` k (>= 1): each sphere a parcel of k times the fills' diameters,
+        /// standing for k^3 real particles.
+        pub coarse_graining: f64,
     }
 
     /// One entry of `materials` in demProperties (SI units; see rust-dem `Material`).

@@ -80,15 +80,16 @@ pub fn dem_settings(setup: &ParticleSetup) -> Result<DemSettings, BridgeError> {
     })
 }
 
-fn sizes(fill: &FillEntry) -> Result<SizeDistribution, BridgeError> {
+/// The fill's diameters times `scale` (the coarse graining k: parcels of k real diameters).
+fn sizes(fill: &FillEntry, scale: f64) -> Result<SizeDistribution, BridgeError> {
     if fill.max_diameter > 0.0 {
         Ok(SizeDistribution::Uniform {
-            min_diameter: fill.min_diameter,
-            max_diameter: fill.max_diameter,
+            min_diameter: scale * fill.min_diameter,
+            max_diameter: scale * fill.max_diameter,
         })
     } else if fill.diameter > 0.0 {
         Ok(SizeDistribution::Monodisperse {
-            diameter: fill.diameter,
+            diameter: scale * fill.diameter,
         })
     } else {
         Err(error(format!(
@@ -98,11 +99,13 @@ fn sizes(fill: &FillEntry) -> Result<SizeDistribution, BridgeError> {
     }
 }
 
-/// The initial particles of one fill.
+/// The initial particles of one fill, as parcels of `coarse_graining` times the real diameters
+/// (a particle file's lines are parcel centres with real diameters).
 fn fill_particles(
     setup: &ParticleSetup,
     fill: &FillEntry,
     case_dir: &Path,
+    coarse_graining: f64,
 ) -> Result<Vec<InitialParticle>, BridgeError> {
     let material = material_index(
         setup,
@@ -113,7 +116,7 @@ fn fill_particles(
     let region = || AxisBox::new(vector(fill.box_min), vector(fill.box_max)).map_err(context);
     let mut particles = match fill.method {
         FillMethod::Lattice => {
-            let diameter = match sizes(fill)? {
+            let diameter = match sizes(fill, coarse_graining)? {
                 SizeDistribution::Monodisperse { diameter } => diameter,
                 _ => {
                     return Err(error(format!(
@@ -135,7 +138,7 @@ fn fill_particles(
             lattice_fill(&region()?, &lattice).map_err(context)?
         }
         FillMethod::Random => {
-            let mut random = RandomFill::new(fill.count, sizes(fill)?, fill.seed);
+            let mut random = RandomFill::new(fill.count, sizes(fill, coarse_graining)?, fill.seed);
             random.material = material;
             random.velocity = vector(fill.velocity);
             random_fill(&region()?, &random).map_err(context)?
@@ -143,11 +146,15 @@ fn fill_particles(
         FillMethod::File => {
             let path = case_dir.join(&fill.file);
             let options = ParticleFileOptions {
-                sizes: sizes(fill).ok(),
+                sizes: sizes(fill, 1.0).ok(),
                 seed: fill.seed,
                 material,
             };
-            read_particle_file(&path, &options).map_err(context)?
+            let mut read = read_particle_file(&path, &options).map_err(context)?;
+            for particle in &mut read {
+                particle.radius *= coarse_graining;
+            }
+            read
         }
         _ => {
             return Err(error(format!(
@@ -208,11 +215,12 @@ pub fn new_simulation(
     setup: &ParticleSetup,
     mesh: &FoamMesh,
     case_dir: &Path,
+    coarse_graining: f64,
 ) -> Result<Simulation, BridgeError> {
     let settings = dem_settings(setup)?;
     let mut particles = Vec::new();
     for fill in &setup.fills {
-        particles.extend(fill_particles(setup, fill, case_dir)?);
+        particles.extend(fill_particles(setup, fill, case_dir, coarse_graining)?);
     }
     let walls = particle_walls(setup, mesh)?;
     Simulation::new(settings, &particles, walls).map_err(|e| error(e.to_string()))

@@ -121,6 +121,7 @@ pub(crate) fn cfd_dem_settings(
         dem_time_step_fraction: settings.dem_time_step_fraction,
         drag: drag_model(drag),
         forces: forces.iter().map(|f| fluid_force(*f)).collect(),
+        coarse_graining: settings.coarse_graining,
     }
 }
 
@@ -155,6 +156,7 @@ pub fn default_settings() -> ffi::CouplingSettings {
         smoothing_type,
         smoothing_length,
         dem_time_step_fraction: defaults.dem_time_step_fraction,
+        coarse_graining: defaults.coarse_graining,
         interpolation: match mapping.interpolation {
             InterpolationScheme::MappingWeights => ffi::Interpolation::MappingWeights,
             InterpolationScheme::Cell => ffi::Interpolation::Cell,

@@ -182,6 +182,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
             "interpolation",
             "particles",
             "particleWriteInterval",
+            "coarseGraining",
             // the particle side (readParticles)
             "materials",
             "particleWalls",
@@ -307,6 +308,18 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
         0.5,
         true,
         "0 < demTimeStepFraction <= 0.5 (chi of eq. 17; 0.1..0.5 usual)"
+    );
+
+    settings_.coarse_graining = readBounded
+    (
+        dict,
+        "coarseGraining",
+        settings_.coarse_graining,
+        1 - SMALL,    // 1 itself is valid: no coarse graining
+        GREAT,
+        false,
+        "coarseGraining >= 1 (each sphere a parcel of k real diameters standing"
+        " for k^3 real particles; 1: none)"
     );
 
     if (dict.found("particleWriteInterval", keyType::LITERAL))
@@ -575,6 +588,7 @@ void Foam::demProperties::print(Ostream& os) const
         << choiceName(dem::Choice::SmoothingType, settings_.smoothing_type)
         << "; length " << settings_.smoothing_length << "; }" << nl
         << "    demTimeStepFraction  " << settings_.dem_time_step_fraction << nl
+        << "    coarseGraining       " << settings_.coarse_graining << nl
         << "    particleWriteInterval ";
     if (particleWriteInterval_ > 0)
     {

@@ -19,6 +19,7 @@ use super::fluid_force::FluidForce;
 /// | dem_time_step_fraction | `demTimeStepFraction` | 0.2              |
 /// | drag                   | `dragModel`           | `DiFelice`       |
 /// | forces                 | `forces`              | both             |
+/// | coarse_graining        | `coarseGraining`      | 1                |
 #[derive(Debug, Clone, PartialEq)]
 pub struct CfdDemSettings {
     /// `coupling`.
@@ -31,6 +32,10 @@ pub struct CfdDemSettings {
     pub drag: DragModel,
     /// `forces`: the fluid forces besides drag.
     pub forces: Vec<FluidForce>,
+    /// `coarseGraining` k (>= 1): each sphere is a parcel of k real particles' diameter standing
+    /// for k^3 of them; its drag is k^3 times that of a real particle of diameter d / k
+    /// (Bierwisch et al. 2009; Radl et al. 2011). 1 simulates every particle.
+    pub coarse_graining: f64,
 }
 
 impl Default for CfdDemSettings {
@@ -48,6 +53,7 @@ impl Default for CfdDemSettings {
             dem_time_step_fraction: 0.2,
             drag: DragModel::DiFelice,
             forces: FluidForce::ALL.to_vec(),
+            coarse_graining: 1.0,
         }
     }
 }
@@ -64,6 +70,12 @@ fn check_range(entry: &str, value: f64, valid: &str, ok: bool) -> Result<(), Str
 impl CfdDemSettings {
     /// Checks every number; the message names the demProperties entry and the valid range.
     pub fn validate(&self) -> Result<(), String> {
+        check_range(
+            "coarseGraining",
+            self.coarse_graining,
+            ">= 1 (1: no coarse graining)",
+            self.coarse_graining >= 1.0 && self.coarse_graining.is_finite(),
+        )?;
         let eps_min = self.mapping.void_fraction_min;
         check_range(
             "voidFractionMin",

@@ -242,18 +242,24 @@ impl CfdDem {
             ) else {
                 continue;
             };
+            // A parcel of coarse graining k: k^3 real particles of diameter d / k, each with
+            // the drag of its own Reynolds number.
+            let k = self.settings.coarse_graining;
             let input = DragInput {
-                diameter: 2.0 * store.radius[i],
+                diameter: 2.0 * store.radius[i] / k,
                 void_fraction: eps.min(1.0),
                 fluid_density: rho_f,
                 fluid_viscosity: mu_f,
                 slip_speed: (seen[i] - store.velocity[i]).norm(),
             };
-            beta[i] = self
-                .settings
-                .drag
-                .beta(&input, store.id[i] as usize)
-                .map_err(in_coupling("drag"))?;
+            beta[i] = k
+                * k
+                * k
+                * self
+                    .settings
+                    .drag
+                    .beta(&input, store.id[i] as usize)
+                    .map_err(in_coupling("drag"))?;
         }
         Ok(beta)
     }

@@ -26,7 +26,7 @@ use super::lagged_exchange::{LaggedExchange, LaggedState};
 /// Magic bytes at the start of a coupled restart file.
 pub const CFD_DEM_RESTART_MAGIC: &[u8; 16] = b"CFDDEM-RESTART\0\0";
 /// Version of the coupled restart format written by this build; other versions are rejected.
-pub const CFD_DEM_RESTART_VERSION: u32 = 1;
+pub const CFD_DEM_RESTART_VERSION: u32 = 2;
 
 /// The coupling settings a restart file was written with, by name (for messages only).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,6 +36,7 @@ struct SettingsRecord {
     interpolation: String,
     drag_model: String,
     forces: Vec<String>,
+    coarse_graining: f64,
 }
 
 impl SettingsRecord {
@@ -50,6 +51,7 @@ impl SettingsRecord {
                 .iter()
                 .map(|f| f.name().to_string())
                 .collect(),
+            coarse_graining: settings.coarse_graining,
         }
     }
 }
@@ -252,6 +254,16 @@ impl CfdDem {
             .map_err(|e| fail(format!("cannot decode the state: {e}")))?;
         let mut simulation = Simulation::from_restart_state(state.simulation);
         let mut differences = settings_differences(&state.settings, &SettingsRecord::of(&settings));
+        // The parcels were made for the coarse graining of the state: it stays.
+        let mut settings = settings;
+        differ(
+            &mut differences,
+            "coarseGraining".into(),
+            state.settings.coarse_graining.to_string(),
+            settings.coarse_graining.to_string(),
+            false,
+        );
+        settings.coarse_graining = state.settings.coarse_graining;
         differences.extend(dem_differences(
             simulation.settings(),
             requested,
