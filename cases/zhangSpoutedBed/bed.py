@@ -38,8 +38,9 @@ def count(hb):
 
 
 def box(hb):
-    """Above the cone's middle 120 mm (so that the beads fall into the cone rather than onto
-    its staircase walls), at a solid fraction of 0.25 (the random fill jams near 0.3 - 0.38) and at least 6 d tall."""
+    """Above the cone's middle 120 mm (so that most beads fall into the cone rather than onto
+    its inclined walls), at a solid fraction of 0.25 (the random fill jams near 0.3 - 0.38) and at
+    least 6 d tall."""
     margin = 0.6 * D
     low_x, high_x = WIDTH / 2 - 0.06, WIDTH / 2 + 0.06
     area = (high_x - low_x) * (THICKNESS - 2 * margin)
@@ -56,7 +57,7 @@ def cut(hb, series, out):
     if keep.sum() == 0 or keep.sum() == len(keep):
         sys.exit(f"{series}: {keep.sum()} of {len(keep)} beads lie below H_b = {hb} m; "
                  "the pour must overfill the bed")
-    # Only the beads kept must be at rest: one still hopping down a staircase wall above H_b
+    # Only the beads kept must be at rest: one still rolling down an inclined wall above H_b
     # is cut off with the rest of the overfill.
     speed = np.linalg.norm(frame["velocity"][keep], axis=1)
     if speed.max() > SPEED_SETTLED:
