@@ -1,10 +1,10 @@
 #!/bin/bash
 # The quasi-2D spouted bed of Zhang et al. (2017), cases/zhangSpoutedBed: runs the full variant
 # (./Allrun -full: 5 s) for both static bed heights, H_b = 12.4 mm and 124 mm, at the paper's
-# Ug = 4.39 m/s, and for the 124 mm bed at 10 and 15 m/s, each in a copy of the case, then
-# regenerates the case's figures and results table from the four (cases/zhangSpoutedBed/plot.py;
-# averages from 1 s) and the ParaView snapshot of the last. CPU and wall time of each run go to
-# <work>/Hb<H_b>-Ug<Ug>/time.txt. Options:
+# Ug = 4.39 m/s, and for the 124 mm bed at 15 m/s (where it spouts), each in a copy of the case,
+# then regenerates the case's figures and results table from the three
+# (cases/zhangSpoutedBed/plot.py; averages from 1 s) and the ParaView snapshot of the spout.
+# CPU and wall time of each run go to <work>/Hb<H_b>-Ug<Ug>/time.txt. Options:
 #   --end T      simulated seconds of spouting instead of the full 5 s (a shorter check)
 #   --start T    start of the time averages, s (default 1)
 #   --work DIR   where the runs go (default build/zhangSpoutedBed); kept afterwards
@@ -35,7 +35,7 @@ done
 
 case="$root/cases/zhangSpoutedBed"
 runs=()
-for variant in "0.0124 4.39" "0.124 4.39" "0.124 10" "0.124 15"
+for variant in "0.0124 4.39" "0.124 4.39" "0.124 15"
 do
     set -- $variant
     hb=$1 ug=$2
