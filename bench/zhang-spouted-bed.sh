@@ -54,4 +54,9 @@ do
 done
 
 /usr/bin/python3 "$case/plot.py" --start "$start" "${runs[@]}"
-xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch "$case/snapshot.py" "$work/Hb0.124-Ug15" "$case/snapshot.png"
+# tried twice: the X server of xvfb-run now and then refuses the first connection
+for attempt in 1 2
+do
+    xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch "$case/snapshot.py" "$work/Hb0.124-Ug15" "$case/snapshot.png" && break
+    [ "$attempt" = 2 ] && exit 1
+done
