@@ -72,6 +72,15 @@ def time_dirs(case):
     return [name for _, name in sorted(found)]
 
 
+def replace_once(path, old, new):
+    """Replaces the first `old` in the file `path` by `new`; `old` must be there."""
+    with open(path) as handle:
+        text = handle.read()
+    assert old in text, f"{old!r} not in {path}"
+    with open(path, "w") as handle:
+        handle.write(text.replace(old, new, 1))
+
+
 def set_entry(path, key, value):
     """Replace (or append) the top-level `key value;` entry of a dictionary file."""
     with open(path) as handle:

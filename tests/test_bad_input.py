@@ -14,7 +14,7 @@ import shutil
 import pytest
 
 from conftest import CASES
-from foam_case import copy_case
+from foam_case import copy_case, replace_once
 
 DEM_PROPERTIES_HEADER = """FoamFile
 {
@@ -41,14 +41,6 @@ def case(meshed_case, tmp_path):
     destination = str(tmp_path / "case")
     shutil.copytree(meshed_case, destination)
     return destination
-
-
-def edit(path, old, new):
-    with open(path) as handle:
-        text = handle.read()
-    assert old in text, f"{old!r} not in {path}"
-    with open(path, "w") as handle:
-        handle.write(text.replace(old, new, 1))
 
 
 def write_dem_properties(case, body):
@@ -80,7 +72,7 @@ def test_voidfraction_out_of_range(foam, case, bad_value):
 
 
 def test_unknown_interface_method(foam, case):
-    edit(os.path.join(case, "system", "fvSolution"),
+    replace_once(os.path.join(case, "system", "fvSolution"),
          "interfaceMethod isoAdvector;", "interfaceMethod isoAdvection;")
     message = fatal_message(foam.run(case, "demIsoFoam", expect_failure=True))
     assert "system/fvSolution" in message
@@ -173,7 +165,7 @@ def test_settings_in_effect_are_printed(foam, case):
     """Only `coupling` given: every other setting shows its default."""
     write_dem_properties(case, "coupling off;\n")
     control = os.path.join(case, "system", "controlDict")
-    edit(control, "endTime         0.5;", "endTime         0.002;")
+    replace_once(control, "endTime         0.5;", "endTime         0.002;")
     log = foam.run(case, "demIsoFoam")
     for line in [
         "DEM coupling settings (constant/demProperties):",

@@ -12,7 +12,7 @@ import os
 import re
 
 from conftest import CASES
-from foam_case import copy_case, set_entry
+from foam_case import copy_case, replace_once, set_entry
 
 
 def run(foam, tmp_path, name, end_time, edit=None, set_fields=True):
@@ -25,14 +25,6 @@ def run(foam, tmp_path, name, end_time, edit=None, set_fields=True):
     if set_fields:
         foam.run(case, "setFields")
     return foam.run(case, "demIsoFoam")
-
-
-def replace(path, old, new):
-    with open(path) as handle:
-        text = handle.read()
-    assert old in text, f"{old!r} not in {path}"
-    with open(path, "w") as handle:
-        handle.write(text.replace(old, new, 1))
 
 
 def warnings(log):
@@ -59,7 +51,7 @@ def test_committed_case_warns_of_nothing_and_prints_its_costs(foam, tmp_path):
 
 def test_rolling_model_without_rolling_friction(foam, tmp_path):
     def edit(case):
-        replace(os.path.join(case, "constant", "demProperties"), "voidFractionModel",
+        replace_once(os.path.join(case, "constant", "demProperties"), "voidFractionModel",
                 "rollingModel epsd;\nvoidFractionModel")
     found = warnings(run(foam, tmp_path, "particleDamBreak", "0.001", edit))
     assert len(found) == 1 and "rollingModel epsd with rollingFriction 0" in found[0], found
@@ -75,7 +67,7 @@ def test_two_phase_without_an_interface(foam, tmp_path):
 
 def test_interface_settings_in_a_single_phase_case(foam, tmp_path):
     def edit(case):
-        replace(os.path.join(case, "system", "fvSolution"), "solvers\n{",
+        replace_once(os.path.join(case, "system", "fvSolution"), "solvers\n{",
                 'solvers\n{\n    "alpha.water.*" { interfaceMethod MULES; nAlphaCorr 2; }')
     log = run(foam, tmp_path, "fluidizedBed", "0.002", edit, set_fields=False)
     found = [w for w in warnings(log) if "alpha.water" in w]
