@@ -149,14 +149,34 @@ impl CfdDem {
         self.mesh_coupling.mesh().n_cells()
     }
 
-    /// Maps the particles where they are now: mapping, smoothing, bounding; adds the smoothing
-    /// time to `smoothing_seconds`.
-    pub(crate) fn map(&self, smoothing_seconds: &mut f64) -> CfdDemResult<MappedParticles> {
+    /// Maps the particles where they are now: mapping, smoothing, bounding.
+    pub(crate) fn map(&self) -> CfdDemResult<MappedParticles> {
         let store = self.simulation.particles();
         let hints = vec![None; store.len()];
         self.mesh_coupling
-            .map_particles_timed(&store.position, &store.radius, &hints, smoothing_seconds)
+            .map_particles(&store.position, &store.radius, &hints)
             .map_err(in_coupling("mapping the particles to the mesh"))
+    }
+
+    /// Wall seconds the smoothing operator has spent so far (0 without smoothing); differences of
+    /// it are the `smoothing_seconds` of a step, whichever field was smoothed where.
+    fn smoothing_clock(&self) -> f64 {
+        self.mesh_coupling
+            .smoothing()
+            .map_or(0.0, |operator| operator.busy_seconds())
+    }
+
+    /// The cell velocities the balanced particle velocity is built from (U smoothed like Ksl, or
+    /// U itself): computed once per fluid step, as U is frozen over it.
+    fn seen_cell_velocity<'u>(
+        &self,
+        u: &'u [Vector3<f64>],
+    ) -> CfdDemResult<std::borrow::Cow<'u, [Vector3<f64>]>> {
+        Ok(match self.mesh_coupling.seen_cell_velocity(u) {
+            Ok(Some(smoothed)) => std::borrow::Cow::Owned(smoothed),
+            Ok(None) => std::borrow::Cow::Borrowed(u),
+            Err(error) => return Err(in_coupling("fluid velocity at the particles")(error)),
+        })
     }
 
     /// The void fraction of the particles where they are now (mapping, smoothing, bounding),
@@ -164,23 +184,24 @@ impl CfdDem {
     /// (twoWay, off); a oneWay fluid keeps its own. Returns the mapped field either way.
     pub fn initial_void_fraction(&self, void_fraction: &mut [f64]) -> CfdDemResult<Vec<f64>> {
         check_length("voidfraction", void_fraction.len(), self.n_cells())?;
-        let mapped = self.map(&mut 0.0)?;
+        let mapped = self.map()?;
         if self.settings.mode.maps_void_fraction() {
             void_fraction.copy_from_slice(&mapped.void_fraction);
         }
         Ok(mapped.void_fraction)
     }
 
-    /// The fluid velocity each particle sees, the balanced W U plus `correction` (empty: none).
+    /// The fluid velocity each particle sees, the balanced W U plus `correction` (empty: none);
+    /// `seen_cells` from [`Self::seen_cell_velocity`].
     fn seen_velocity(
         &self,
         mapped: &MappedParticles,
-        u: &[Vector3<f64>],
+        seen_cells: &[Vector3<f64>],
         correction: &[Vector3<f64>],
     ) -> CfdDemResult<Vec<Vector3<f64>>> {
         let mut seen = self
             .mesh_coupling
-            .fluid_velocity_at_particles(mapped, u)
+            .fluid_velocity_at_particles_from(mapped, seen_cells)
             .map_err(in_coupling("fluid velocity at the particles"))?;
         for (velocity, d) in seen.iter_mut().zip(correction) {
             *velocity += d;
@@ -194,8 +215,9 @@ impl CfdDem {
         &self,
         mapped: &MappedParticles,
         fluid: &FluidFields,
+        seen_cells: &[Vector3<f64>],
     ) -> CfdDemResult<(Vec<Vector3<f64>>, Vec<Vector3<f64>>)> {
-        let mut seen = self.seen_velocity(mapped, fluid.velocity, &[])?;
+        let mut seen = self.seen_velocity(mapped, seen_cells, &[])?;
         let correction = self
             .mesh_coupling
             .seen_velocity_correction(
@@ -252,14 +274,14 @@ impl CfdDem {
     fn lagged_exchange(
         &mut self,
         fluid: &FluidFields,
-        smoothing_seconds: &mut f64,
+        seen_cells: &[Vector3<f64>],
     ) -> CfdDemResult<LaggedExchange> {
         let n = self.particle_count();
         match self.last.take() {
             Some(last) if last.beta.len() == n => Ok(last),
             _ => {
-                let mapped = self.map(smoothing_seconds)?;
-                let (correction, seen) = self.correction_and_seen(&mapped, fluid)?;
+                let mapped = self.map()?;
+                let (correction, seen) = self.correction_and_seen(&mapped, fluid, seen_cells)?;
                 let beta = self.beta(&mapped, &seen, fluid)?;
                 Ok(LaggedExchange {
                     mapped,
@@ -276,14 +298,14 @@ impl CfdDem {
     fn set_fluid_forces(
         &mut self,
         fluid: &FluidFields,
-        smoothing_seconds: &mut f64,
+        seen_cells: &[Vector3<f64>],
     ) -> CfdDemResult<(Vector3<f64>, Vector3<f64>, f64)> {
         let LaggedExchange {
             mapped,
             beta,
             correction,
-        } = self.lagged_exchange(fluid, smoothing_seconds)?;
-        let fluid_velocity = self.seen_velocity(&mapped, fluid.velocity, &correction)?;
+        } = self.lagged_exchange(fluid, seen_cells)?;
+        let fluid_velocity = self.seen_velocity(&mapped, seen_cells, &correction)?;
         let store = self.simulation.particles();
         let n = store.len();
         let drag: Vec<Vector3<f64>> = (0..n)
@@ -361,10 +383,15 @@ impl CfdDem {
             )));
         }
         let mode = self.settings.mode;
-        let (mut mapping_seconds, mut smoothing_seconds) = (0.0, 0.0);
+        let smoothing_start = self.smoothing_clock();
 
         // 1. Fluid forces on the particles, frozen over the sub-steps.
         let clock = Instant::now();
+        let seen_cells = if mode.fluid_forces_on_particles() {
+            self.seen_cell_velocity(fluid.velocity)?
+        } else {
+            std::borrow::Cow::Borrowed(fluid.velocity)
+        };
         let n_particles = self.particle_count();
         let (mut drag_sum, mut exchange_integral, mut mismatch) =
             (Vector3::zeros(), Vector3::zeros(), -1.0);
@@ -372,11 +399,9 @@ impl CfdDem {
         // which hold the last step's fluid forces (see `wall_force`).
         let previous_fluid_force = external_force_sum(self.simulation.particles());
         if mode.fluid_forces_on_particles() && n_particles > 0 {
-            (drag_sum, exchange_integral, mismatch) =
-                self.set_fluid_forces(fluid, &mut smoothing_seconds)?;
+            (drag_sum, exchange_integral, mismatch) = self.set_fluid_forces(fluid, &seen_cells)?;
         }
-        // (the smoothing of a first-step mapping is counted as smoothing only)
-        mapping_seconds += clock.elapsed().as_secs_f64() - smoothing_seconds;
+        let mut coupling_seconds = clock.elapsed().as_secs_f64();
 
         // 2. DEM sub-steps with the fluid frozen.
         let clock = Instant::now();
@@ -420,8 +445,7 @@ impl CfdDem {
 
         // 3. Mapping, smoothing, bounding and the exchange fields at the new positions.
         let clock = Instant::now();
-        let smoothing_before = smoothing_seconds;
-        let mapped = self.map(&mut smoothing_seconds)?;
+        let mapped = self.map()?;
         out.ksl.fill(0.0);
         out.us.fill(0.0);
         out.force_density.fill(0.0);
@@ -437,7 +461,7 @@ impl CfdDem {
             });
         let moved_volume = mapped.bounding.moved_volume;
         if mode.fluid_forces_on_particles() {
-            let (correction, seen) = self.correction_and_seen(&mapped, fluid)?;
+            let (correction, seen) = self.correction_and_seen(&mapped, fluid, &seen_cells)?;
             let beta = self.beta(&mapped, &seen, fluid)?;
             if mode == super::CouplingMode::TwoWay {
                 let fields = self
@@ -463,7 +487,11 @@ impl CfdDem {
                 correction,
             });
         }
-        mapping_seconds += clock.elapsed().as_secs_f64() - (smoothing_seconds - smoothing_before);
+        coupling_seconds += clock.elapsed().as_secs_f64();
+        // Every smoothing of the step (solid fraction, U, Ksl, KslUs, explicit drag) is counted
+        // as smoothing, the rest of steps 1 and 3 as mapping.
+        let smoothing_seconds = self.smoothing_clock() - smoothing_start;
+        let mapping_seconds = (coupling_seconds - smoothing_seconds).max(0.0);
         Ok(StepReport {
             particles: n_particles,
             sub_steps,

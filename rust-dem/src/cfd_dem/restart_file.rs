@@ -270,7 +270,7 @@ impl CfdDem {
                     lagged.correction.len()
                 )));
             }
-            let mapped = cfd_dem.map(&mut 0.0)?;
+            let mapped = cfd_dem.map()?;
             cfd_dem.last = Some(LaggedExchange {
                 mapped,
                 beta: lagged.beta,

@@ -34,9 +34,11 @@ pub struct StepReport {
     pub moved_volume: f64,
     /// Wall seconds in the DEM sub-steps.
     pub dem_seconds: f64,
-    /// Wall seconds in point location, mapping, interpolation, drag and the exchange fields.
+    /// Wall seconds in point location, mapping, bounding, interpolation, drag and the exchange
+    /// fields, smoothing excluded.
     pub mapping_seconds: f64,
-    /// Wall seconds in smoothing the solid fraction.
+    /// Wall seconds in smoothing (eq. 14): the solid fraction, the fluid velocity the particles
+    /// see, Ksl, KslUs and the explicit drag.
     pub smoothing_seconds: f64,
 }
 

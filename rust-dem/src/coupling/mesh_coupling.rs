@@ -108,17 +108,6 @@ impl MeshCoupling {
         radii: &[f64],
         hints: &[Option<usize>],
     ) -> CouplingResult<MappedParticles> {
-        self.map_particles_timed(positions, radii, hints, &mut 0.0)
-    }
-
-    /// [`Self::map_particles`], adding the wall seconds spent smoothing to `smoothing_seconds`.
-    pub fn map_particles_timed(
-        &self,
-        positions: &[Vector3<f64>],
-        radii: &[f64],
-        hints: &[Option<usize>],
-        smoothing_seconds: &mut f64,
-    ) -> CouplingResult<MappedParticles> {
         let mapping = self.settings.void_fraction_model.map(
             &self.mesh,
             &self.locator,
@@ -126,12 +115,10 @@ impl MeshCoupling {
             radii,
             hints,
         )?;
-        let clock = std::time::Instant::now();
         let mut solid = match &self.smoothing {
             Some(operator) => operator.smooth_solid_volume(&mapping.solid_volume)?.0,
             None => mapping.solid_volume.clone(),
         };
-        *smoothing_seconds += clock.elapsed().as_secs_f64();
         let bounding = bound_solid_volume(&self.mesh, &mut solid, self.settings.void_fraction_min)?;
         let void_fraction = void_fraction_from_solid(&self.mesh, &solid);
         Ok(MappedParticles {
@@ -148,11 +135,37 @@ impl MeshCoupling {
         mapped: &MappedParticles,
         fluid_velocity: &[Vector3<f64>],
     ) -> CouplingResult<Vec<Vector3<f64>>> {
-        balanced_fluid_velocity(
-            &mapped.mapping.weights,
-            fluid_velocity,
-            self.smoothing.as_ref(),
-        )
+        match self.seen_cell_velocity(fluid_velocity)? {
+            Some(smoothed) => self.fluid_velocity_at_particles_from(mapped, &smoothed),
+            None => self.fluid_velocity_at_particles_from(mapped, fluid_velocity),
+        }
+    }
+
+    /// U smoothed by the operator of Ksl and KslUs (m/s), the cell velocities of the balanced
+    /// particle velocity; `None` without smoothing (U itself is used). U is frozen over a fluid
+    /// step, so a caller that needs the particle velocity twice in one step smooths it once.
+    pub fn seen_cell_velocity(
+        &self,
+        fluid_velocity: &[Vector3<f64>],
+    ) -> CouplingResult<Option<Vec<Vector3<f64>>>> {
+        match &self.smoothing {
+            Some(operator) => Ok(Some(
+                operator
+                    .smooth_vectors(fluid_velocity, "U seen by particles")?
+                    .0,
+            )),
+            None => Ok(None),
+        }
+    }
+
+    /// [`Self::fluid_velocity_at_particles`] from the cell velocities of
+    /// [`Self::seen_cell_velocity`] (or U itself without smoothing).
+    pub fn fluid_velocity_at_particles_from(
+        &self,
+        mapped: &MappedParticles,
+        seen_cells: &[Vector3<f64>],
+    ) -> CouplingResult<Vec<Vector3<f64>>> {
+        balanced_fluid_velocity(&mapped.mapping.weights, seen_cells, None)
     }
 
     /// The lagged correction d_i = (I U)_i - (W U)_i that brings the velocity each particle sees

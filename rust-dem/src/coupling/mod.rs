@@ -31,6 +31,6 @@ pub use mesh::{
 };
 pub use mesh_coupling::{CouplingSettings, MappedParticles, MeshCoupling};
 pub use smoothing::{
-    face_weights, FaceWeightScheme, Smoothing, SmoothingOperator, SmoothingReport,
+    face_weights, FaceWeightScheme, IterativeSolver, Smoothing, SmoothingOperator, SmoothingReport,
     SMOOTHING_TOLERANCE,
 };
