@@ -191,14 +191,18 @@ fn main() {
     let reference = default
         .clone()
         .with_iterative_solver(IterativeSolver::JacobiCg);
+    let dic = default
+        .clone()
+        .with_iterative_solver(IterativeSolver::DicCg);
     println!(
         "mesh {mesh_name}: {} cells, dx = {:.2} mm, lambda = {:.1} mm, lambda/dx = {:.2}, threads = {threads}, \
-         direct solve: {} (operator built in {build_seconds:.2} s wall)",
+         direct solve: {}, multigrid levels: {} (operator built in {build_seconds:.2} s wall)",
         mesh.n_cells(),
         1e3 * 0.2 / cells[0] as f64,
         1e3 * lambda,
         lambda / (0.2 / cells[0] as f64),
-        default.is_direct()
+        default.is_direct(),
+        default.multigrid_levels()
     );
 
     let mut results = Vec::new();
@@ -209,8 +213,9 @@ fn main() {
             &reference,
             2,
         ),
+        ("DIC-CG, fields together, U once", &dic, 1),
         (
-            "default   (DIC-CG, fields together, U once)   ",
+            "default (multigrid-CG, fields together, U once)",
             &default,
             1,
         ),
@@ -235,7 +240,7 @@ fn main() {
         costs.push((cpu, wall));
         results.push(smoothed);
     }
-    let (old, new) = (&results[0], &results[1]);
+    let (old, new) = (&results[0], &results[2]);
     let volumes = mesh.cell_volumes();
     let integral = |values: &[f64]| -> f64 { compensated_sum(values.iter().copied()) };
     let ksl_integral =
@@ -276,7 +281,7 @@ fn main() {
     );
     println!(
         "ratio reference / default: {:.1} (CPU), {:.1} (wall)",
-        costs[0].0 / costs[1].0.max(1e-9),
-        costs[0].1 / costs[1].1.max(1e-9)
+        costs[0].0 / costs[2].0.max(1e-9),
+        costs[0].1 / costs[2].1.max(1e-9)
     );
 }

@@ -2,6 +2,7 @@
 //! (eq. 13 weights), smoothing (eq. 14), drag correlations and other fluid forces (eq. 12), fluid
 //! values at particles and the exchange fields of the implicit drag with their momentum balance.
 
+mod aggregation_multigrid;
 mod cell_point;
 mod coupling_error;
 pub mod drag;

@@ -42,6 +42,7 @@ use nalgebra::Vector3;
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
+use super::aggregation_multigrid::AggregationMultigrid;
 use super::coupling_error::{CouplingError, CouplingResult};
 use super::envelope_cholesky::EnvelopeCholesky;
 use super::mesh::FoamMesh;
@@ -150,6 +151,8 @@ pub struct SmoothingOperator {
     direct: Option<EnvelopeCholesky>,
     /// The DIC preconditioner (see [`IterativeSolver::DicCg`]).
     dic: DicFactors,
+    /// The multigrid hierarchy, built only when the matrix is not factorised.
+    multigrid: Option<AggregationMultigrid>,
     solver: IterativeSolver,
     /// Wall nanoseconds spent in `smooth_many` since the operator was built.
     busy_nanoseconds: NanosecondCounter,
@@ -163,8 +166,11 @@ pub enum IterativeSolver {
     /// compare against, `bench/smoothing.sh`).
     JacobiCg,
     /// CG preconditioned by the diagonal incomplete Cholesky factorisation (OpenFOAM's DIC), all
-    /// fields of one call advanced together in each pass over the matrix (default).
+    /// fields of one call advanced together in each pass over the matrix.
     DicCg,
+    /// CG preconditioned by one aggregation multigrid V-cycle (`aggregation_multigrid`), the
+    /// fields together as with `DicCg` (default; DIC where the mesh does not coarsen).
+    MultigridCg,
 }
 
 /// A wall-clock accumulator that a shared operator can add to (`&self`).
@@ -385,6 +391,15 @@ impl SmoothingOperator {
             &neighbour_offsets,
             &neighbour_cells,
         );
+        let multigrid = match direct {
+            Some(_) => None,
+            None => AggregationMultigrid::new(
+                &diagonal,
+                &off_diagonal,
+                &neighbour_offsets,
+                &neighbour_cells,
+            ),
+        };
         Ok(Self {
             length,
             diagonal,
@@ -394,7 +409,8 @@ impl SmoothingOperator {
             volumes,
             direct,
             dic,
-            solver: IterativeSolver::DicCg,
+            multigrid,
+            solver: IterativeSolver::MultigridCg,
             busy_nanoseconds: NanosecondCounter::default(),
         })
     }
@@ -402,8 +418,21 @@ impl SmoothingOperator {
     /// The same operator without the factorisation: every smoothing iterates, as on a large mesh
     /// (for tests and `bench/smoothing.sh`).
     pub fn without_direct(mut self) -> Self {
-        self.direct = None;
+        if self.direct.take().is_some() {
+            self.multigrid = AggregationMultigrid::new(
+                &self.diagonal,
+                &self.off_diagonal,
+                &self.neighbour_offsets,
+                &self.neighbour_cells,
+            );
+        }
         self
+    }
+
+    /// Levels of the multigrid preconditioner (0: none, the matrix is factorised or the mesh
+    /// does not coarsen).
+    pub fn multigrid_levels(&self) -> usize {
+        self.multigrid.as_ref().map_or(0, |m| m.depth())
     }
 
     /// The same operator iterating with `solver`.
@@ -571,7 +600,18 @@ impl SmoothingOperator {
         total
     }
 
-    /// DIC-preconditioned CG on A x_r = rhs_r for M fields at once from the guesses in `solution`,
+    /// z = M^-1 r with the preconditioner in use, returning r . z per field.
+    fn precondition<const M: usize>(&self, residual: &[[f64; M]], z: &mut [[f64; M]]) -> [f64; M] {
+        match (&self.multigrid, self.solver) {
+            (Some(multigrid), IterativeSolver::MultigridCg) => {
+                multigrid.apply(residual, z);
+                dot_many(residual, z)
+            }
+            _ => self.precondition_dic(residual, z),
+        }
+    }
+
+    /// Preconditioned CG (multigrid or DIC, see [`IterativeSolver`]) on A x_r = rhs_r for M fields at once from the guesses in `solution`,
     /// each to SMOOTHING_TOLERANCE: every field keeps its own CG coefficients and stops changing
     /// once it has converged, so each result is what a solve of that field alone would give to
     /// the tolerance; the passes over the matrix and the preconditioner are shared.
@@ -613,7 +653,7 @@ impl SmoothingOperator {
             std::array::from_fn(|r| !(relative_residual[r] <= SMOOTHING_TOLERANCE));
         if active.iter().any(|a| *a) {
             let mut preconditioned = vec![[0.0; M]; n];
-            let mut residual_dot = self.precondition_dic(&residual, &mut preconditioned);
+            let mut residual_dot = self.precondition(&residual, &mut preconditioned);
             let mut direction = preconditioned.clone();
             let mut product = vec![[0.0; M]; n];
             let max_iterations = 10 * n + 100;
@@ -658,7 +698,7 @@ impl SmoothingOperator {
                 if !active.iter().any(|a| *a) {
                     break;
                 }
-                let new_residual_dot = self.precondition_dic(&residual, &mut preconditioned);
+                let new_residual_dot = self.precondition(&residual, &mut preconditioned);
                 let mut ratio = [0.0; M];
                 for r in 0..M {
                     if active[r] {
@@ -725,7 +765,9 @@ impl SmoothingOperator {
         let clock = std::time::Instant::now();
         let result = match self.solver {
             IterativeSolver::JacobiCg => self.smooth_many_jacobi(fields, names),
-            IterativeSolver::DicCg => self.smooth_many_dic(fields, names),
+            IterativeSolver::DicCg | IterativeSolver::MultigridCg => {
+                self.smooth_many_together(fields, names)
+            }
         };
         self.busy_nanoseconds
             .add(u64::try_from(clock.elapsed().as_nanos()).unwrap_or(u64::MAX));
@@ -745,7 +787,7 @@ impl SmoothingOperator {
 
     /// The default path: the direct solve when factorised, then DIC-CG on all M fields at once
     /// (only a residual check after the direct solve).
-    fn smooth_many_dic<const M: usize>(
+    fn smooth_many_together<const M: usize>(
         &self,
         fields: [&[f64]; M],
         names: [&str; M],
@@ -1026,12 +1068,17 @@ mod tests {
     const LENGTH: f64 = 8.1e-3;
 
     #[test]
-    fn dic_cg_matches_the_direct_solve_and_conserves() {
-        let mesh = mesh([10, 8, 9], true);
+    fn dic_cg_and_multigrid_cg_match_the_direct_solve_and_conserve() {
+        // Above the multigrid's coarsest size, so it has two levels; still factorised.
+        let mesh = mesh([18, 14, 16], true);
         let direct =
             SmoothingOperator::new(&mesh, LENGTH, FaceWeightScheme::Orthogonal).expect("op");
-        assert!(direct.is_direct(), "the small test mesh is factorised");
-        let iterative = direct.clone().without_direct();
+        assert!(direct.is_direct(), "the test mesh is factorised");
+        let multigrid = direct.clone().without_direct();
+        assert!(multigrid.multigrid_levels() >= 2, "the multigrid is built");
+        let dic = multigrid
+            .clone()
+            .with_iterative_solver(IterativeSolver::DicCg);
         let n = mesh.n_cells();
         let fields: Vec<Vec<f64>> = (0..4).map(|seed| spiky(n, seed)).collect();
         let views = [
@@ -1042,30 +1089,33 @@ mod tests {
         ];
         let names = ["a", "b", "c", "d"];
         let exact = direct.smooth_many(views, names).expect("direct");
-        let together = iterative.smooth_many(views, names).expect("DIC-CG");
-        for r in 0..4 {
-            let (alone, report) = iterative.smooth(views[r], names[r]).expect("alone");
-            assert!(report.iterations > 0 && report.relative_residual <= SMOOTHING_TOLERANCE);
-            // |x - x*| / |x*| <= cond(A) * relative residual; cond(A) < 1 + 2 lambda^2 max_j
-            // sum_f w_f / V_j < 200 here, so 1e-12 of residual is well inside 1e-9.
-            for candidate in [&together[r].0, &alone] {
-                let difference = largest_difference(&exact[r].0, candidate);
+        for iterative in [&multigrid, &dic] {
+            let together = iterative.smooth_many(views, names).expect("CG");
+            for r in 0..4 {
+                let (alone, report) = iterative.smooth(views[r], names[r]).expect("alone");
+                assert!(report.iterations > 0 && report.relative_residual <= SMOOTHING_TOLERANCE);
+                // |x - x*| / |x*| <= cond(A) * relative residual; cond(A) < 1 + 2 lambda^2
+                // max_j sum_f w_f / V_j, a few hundred here, so 1e-12 of residual is within 1e-9.
+                for candidate in [&together[r].0, &alone] {
+                    let difference = largest_difference(&exact[r].0, candidate);
+                    assert!(
+                        difference < 1e-9,
+                        "{:?}, field {r}: {difference:e} from the direct solve",
+                        iterative.iterative_solver()
+                    );
+                }
+                let before = integral(&mesh, views[r]);
+                let after = integral(&mesh, &together[r].0);
                 assert!(
-                    difference < 1e-9,
-                    "field {r}: {difference:e} from the direct solve"
+                    ((after - before) / before).abs() < 1e-13,
+                    "field {r}: integral {before:e} -> {after:e}"
+                );
+                let smallest = together[r].0.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+                assert!(
+                    smallest > -1e-13,
+                    "field {r}: smallest smoothed value {smallest:e}"
                 );
             }
-            let before = integral(&mesh, views[r]);
-            let after = integral(&mesh, &together[r].0);
-            assert!(
-                ((after - before) / before).abs() < 1e-13,
-                "field {r}: integral {before:e} -> {after:e}"
-            );
-            let smallest = together[r].0.iter().fold(f64::INFINITY, |m, x| m.min(*x));
-            assert!(
-                smallest > -1e-13,
-                "field {r}: smallest smoothed value {smallest:e}"
-            );
         }
     }
 
@@ -1078,6 +1128,7 @@ mod tests {
         let jacobi = operator
             .clone()
             .with_iterative_solver(IterativeSolver::JacobiCg);
+        let operator = operator.with_iterative_solver(IterativeSolver::DicCg);
         let field = spiky(mesh.n_cells(), 9);
         let (a, dic_report) = operator.smooth(&field, "x").expect("DIC");
         let (b, jacobi_report) = jacobi.smooth(&field, "x").expect("Jacobi");
