@@ -38,6 +38,8 @@ written with fewer digits does not. The fourth variant writes the particle
 series every 5 steps (particleWriteInterval) and the restart state only
 with the fluid's fields, and still restarts exactly. The fifth uses
 interpolation cellPoint, whose lagged velocity correction is restart state.
+The sixth smooths the exchange fields (eq. 14, lambda = 3 dp): the smoothing
+carries nothing from one step to the next, so it needs no restart state.
 """
 
 import filecmp
@@ -78,6 +80,15 @@ def _prepare(foam, case, variant, particles=True):
     if variant == "cellPoint":
         # the drag's lagged cellPoint correction is part of the restart state
         set_entry(os.path.join(case, "constant", "demProperties"), "interpolation", "cellPoint")
+    if variant == "smoothing":
+        # eq. 14 on, lambda = 3 dp of the 2 mm beads: the smoothing keeps no state between steps
+        properties = os.path.join(case, "constant", "demProperties")
+        with open(properties) as source:
+            text = source.read()
+        assert "type            none;" in text
+        with open(properties, "w") as target:
+            target.write(text.replace("type            none;",
+                                      "type            diffusion;\n    length          0.006;", 1))
     if not particles:
         os.remove(os.path.join(case, "constant", "demProperties"))
     foam.restore0(case)
@@ -124,7 +135,8 @@ def _differing_files(a, b):
     return differing, compared
 
 
-@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary", "particleWriteInterval", "cellPoint"])
+@pytest.mark.parametrize("variant", ["fixedStep", "adjustableStep", "binary", "particleWriteInterval", "cellPoint",
+                                     "smoothing"])
 def test_restart_equals_the_uninterrupted_run(foam, tmp_path, variant):
     whole, halves, log = _whole_and_halves(foam, tmp_path, variant)
     assert "restart file" in log, "the second half must start from the particle restart"

@@ -17,8 +17,19 @@
 //! Solver: when the matrix's envelope is small enough (structured meshes up to some 10^5 cells) it is
 //! factorised once ([`EnvelopeCholesky`], reverse Cuthill-McKee order) and each smoothing is two
 //! triangular sweeps, several fields in one sweep; CG then only verifies the residual (and would
-//! refine it). Larger meshes use the Jacobi-preconditioned CG from the field itself as the guess.
-//! Either way the result meets the same residual and is exactly conservative.
+//! refine it). Larger meshes iterate ([`IterativeSolver`]): CG preconditioned by one aggregation
+//! multigrid V-cycle (`aggregation_multigrid`; DIC, OpenFOAM's diagonal incomplete Cholesky, where
+//! the mesh does not coarsen), from the field itself as the guess, with all the fields of one call
+//! (Ksl and the three components of KslUs; the three of U) advanced together in each pass over
+//! the matrix. Nothing is carried from one smoothing to the next, so a restarted run smooths
+//! exactly as an uninterrupted one. On the fine dam-break mesh (384,000 cells, lambda/dx = 3.24)
+//! a field takes about 25 iterations against about 155 of the Jacobi-preconditioned CG
+//! (`IterativeSolver::JacobiCg`, kept as the reference of `bench/smoothing.sh`).
+//! Either way the result meets the same residual and is exactly conservative. Its error: with
+//! |b - A x| <= 1e-12 |b|, |x - x*| <= cond(A) 1e-12 |x*|, and cond(A) < 1 + 2 lambda^2 max_j
+//! (sum_f w_f / V_j), about 130 at lambda/dx = 3.24, so the smoothed field is right to about
+//! 1e-10 of its size; the tolerance is kept that tight because the drag's momentum balance,
+//! which the solver checks to 1e-10 every step, depends on U and Ksl being smoothed alike.
 //!
 //! Face weights. OpenFOAM's `fvm::laplacian(xi)` with the Gauss scheme has face coefficient
 //! |S_f| * deltaCoeff_f, and which deltaCoeff depends on the snGrad scheme
@@ -34,8 +45,9 @@
 //! The explicit non-orthogonal correction of `corrected` is not included.
 //!
 //! Threads: with the `parallel` feature the matrix-vector product runs per cell (each cell gathers
-//! from its neighbours and writes only its own entry) and the dot products are summed in fixed
-//! blocks in a fixed order, so results are bit-identical with and without threads.
+//! from its neighbours and writes only its own entry), the preconditioners' sweeps run serially in
+//! cell order, and the dot products are summed in fixed blocks in a fixed order, so results are
+//! bit-identical with and without threads.
 
 use nalgebra::Vector3;
 
