@@ -301,11 +301,11 @@ pub mod ffi {
         pub moved_volume: f64,
         /// Wall seconds in the DEM sub-steps.
         pub dem_seconds: f64,
-        /// Wall seconds in point location, mapping, interpolation, drag and the exchange fields
-        /// (this includes the smoothing of Ksl, Ksl Us and of the fluid velocity seen by the
-        /// particles, which the smoothing operator does inside the exchange calls).
+        /// Wall seconds in point location, mapping, bounding, interpolation, drag and the
+        /// exchange fields, smoothing excluded.
         pub mapping_seconds: f64,
-        /// Wall seconds in smoothing the solid fraction.
+        /// Wall seconds in smoothing (eq. 14): the solid fraction, the fluid velocity the
+        /// particles see, Ksl, Ksl Us and the explicit drag.
         pub smoothing_seconds: f64,
     }
 
