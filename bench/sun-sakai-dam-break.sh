@@ -14,8 +14,8 @@
 #   waterOnly         the coarse mesh without particles
 #   fine              80 x 40 x 120 (384,000 cells), no smoothing, to --fine-end-time (default 0.4;
 #                     about 10 s CPU per ms of flow on a 2-core machine)
-#   fineSmoothing     the fine mesh with smoothing, lambda = 3 dp (about 40 s CPU per fluid step
-#                     of 5e-4 s there, most of it in the mapping stage)
+#   fineSmoothing     the fine mesh with smoothing, lambda = 3 dp, to --fine-end-time (about 15 s
+#                     CPU per ms of flow)
 # A run whose log ends with 'End' is not run again (remove WORK/<run> to rerun it).
 set -euo pipefail
 here=$(cd "${0%/*}" && pwd -P)
