@@ -109,7 +109,10 @@ def test_dem_blow_up_stops_the_same_way(foam, tmp_path):
     assert "dem-bridge: the particle step at time 0.0005 failed" in message
     assert "DEM run stopped at step 1" in message
     assert "of the diameter, above the limit 0.1" in message
-    assert "likely cause:" in message and "particle too fast" in message
+    # 200 m/s into the floor: the collision lasts a few DEM steps (the step is the cause) and
+    # at 3 MPa would go deeper than the diameter (so is the stiffness): both are named
+    assert "likely cause:" in message and "time step too large for the collision" in message
+    assert "lower demTimeStepFraction" in message and "too soft for its speed" in message
     # nothing of the step written: no time directory, only the initial particle frame
     assert time_dirs(case) == []
     assert sorted(os.listdir(os.path.join(case, "particles"))) == ["particles.vtp.series", "particles_000000.vtp"]

@@ -812,12 +812,13 @@ impl Simulation {
         let resolved = steps >= RESOLVED_COLLISION_STEPS;
         let time_step = format!(
             "time step too large for the collision: an impact at {approach:.3e} m/s lasts \
-             {:.3e} s, {steps:.1} steps of dt = {:.3e} s ({chi:.3} x the Rayleigh time {:.3e} s), \
-             and at least {RESOLVED_COLLISION_STEPS} are needed: lower demTimeStepFraction to \
-             {:.3} or less",
+             {:.3e} s, {steps:.1} steps of dt = {:.3e} s ({chi:.3} x the Rayleigh time {:.3e} s; \
+             the particles close {:.3} of a diameter per step), and at least \
+             {RESOLVED_COLLISION_STEPS} are needed: lower demTimeStepFraction to {:.3} or less",
             duration,
             self.dt,
             self.rayleigh_time,
+            speed.abs() * self.dt / diameter,
             chi * steps / RESOLVED_COLLISION_STEPS
         );
         let mut cause = wall_note.unwrap_or_default();
