@@ -51,7 +51,7 @@ import numpy as np
 import pytest
 
 from conftest import CASES
-from foam_case import copy_case, read_internal_field, set_entry
+from foam_case import copy_case, read_internal_field, replace_once, set_entry
 
 N_CELLS = 400  # cases/particleDamBreak: 20 x 20 x 1
 END = "0.02"
@@ -82,13 +82,8 @@ def _prepare(foam, case, variant, particles=True):
         set_entry(os.path.join(case, "constant", "demProperties"), "interpolation", "cellPoint")
     if variant == "smoothing":
         # eq. 14 on, lambda = 3 dp of the 2 mm beads: the smoothing keeps no state between steps
-        properties = os.path.join(case, "constant", "demProperties")
-        with open(properties) as source:
-            text = source.read()
-        assert "type            none;" in text
-        with open(properties, "w") as target:
-            target.write(text.replace("type            none;",
-                                      "type            diffusion;\n    length          0.006;", 1))
+        replace_once(os.path.join(case, "constant", "demProperties"), "type            none;",
+                     "type            diffusion;\n    length          0.006;")
     if not particles:
         os.remove(os.path.join(case, "constant", "demProperties"))
     foam.restore0(case)

@@ -23,7 +23,7 @@ import re
 import numpy as np
 
 from conftest import CASES
-from foam_case import copy_case, read_internal_field, set_entry, time_dirs
+from foam_case import copy_case, read_internal_field, replace_once, set_entry, time_dirs
 
 N_CELLS = 400
 DX = 0.01  # cases/particleDamBreak: 0.2 m / 20 cells
@@ -93,13 +93,8 @@ def test_dem_blow_up_stops_the_same_way(foam, tmp_path):
     set_entry(control, "writeControl", "timeStep")
     set_entry(control, "writeInterval", "1")
     set_entry(control, "endTime", "0.01")
-    path = os.path.join(case, "constant", "demProperties")
-    with open(path) as handle:
-        text = handle.read()
-    assert "        material    glass;\n" in text
-    with open(path, "w") as handle:
-        handle.write(text.replace("        material    glass;\n",
-                                  "        material    glass;\n        velocity    (0 -200 0);\n", 1))
+    replace_once(os.path.join(case, "constant", "demProperties"), "        material    glass;\n",
+                 "        material    glass;\n        velocity    (0 -200 0);\n")
     foam.restore0(case)
     foam.run(case, "blockMesh")
     foam.run(case, "setFields")
