@@ -100,12 +100,14 @@ impl HertzImpact {
         let h = self.elastic_duration(guess.max(f64::MIN_POSITIVE)) / STEPS_PER_COLLISION;
         let limit = 10 * STEPS_PER_COLLISION as usize;
         // Backwards: the last state with a positive overlap and the fraction of a step to zero.
-        let (mut state, mut before) = ((overlap, rate), 0.0);
+        // A collision already rebounding (rate <= 0) passed its deepest point on the way.
+        let (mut state, mut before, mut deepest) = ((overlap, rate), 0.0, overlap.max(0.0));
         for _ in 0..limit {
             if state.0 <= 0.0 {
                 break;
             }
             let next = self.runge_kutta(state, -h);
+            deepest = deepest.max(next.0);
             if next.0 <= 0.0 {
                 let fraction = state.0 / (state.0 - next.0);
                 before += fraction * h;
@@ -136,7 +138,7 @@ impl HertzImpact {
         }
         Collision {
             approach_speed,
-            max_overlap: state.0,
+            max_overlap: state.0.max(deepest),
             compression_time: before + after,
         }
     }
@@ -189,6 +191,24 @@ mod tests {
             assert!((midway.approach_speed - speed).abs() < 1e-6 * speed);
             assert!((midway.max_overlap - largest).abs() < 1e-6 * largest);
         }
+    }
+
+    #[test]
+    fn a_rebounding_collision_is_found_from_its_way_out() {
+        // The same elastic collision seen on the way out (rate < 0) as on the way in.
+        let impact = beads(1.0);
+        let speed = 2.0;
+        let largest = impact.elastic_max_overlap(speed);
+        let half = 0.5 * largest;
+        let stored = 16.0 / 15.0
+            * impact.effective_youngs_modulus
+            * impact.effective_radius.sqrt()
+            * half.powf(2.5)
+            / impact.effective_mass;
+        let rate = (speed * speed - stored).sqrt();
+        let out = impact.follow(half, -rate);
+        assert!((out.max_overlap - largest).abs() < 1e-6 * largest);
+        assert!((out.approach_speed - speed).abs() < 1e-6 * speed);
     }
 
     #[test]

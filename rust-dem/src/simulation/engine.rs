@@ -803,6 +803,8 @@ impl Simulation {
                 (what, impact, speed, wall_material, note)
             }
         };
+        // Coincident centres give no normal: no approach rate then.
+        let speed = if speed.is_finite() { speed } else { 0.0 };
         let collision = impact.follow(r.ratio * diameter, speed);
         let approach = collision.approach_speed;
         let reached = collision.max_overlap / diameter;
