@@ -133,6 +133,7 @@ def main():
                                        text=True, check=True).stdout.strip()
     os.makedirs(work, exist_ok=True)
     solver = private_solver(work)
+    built_from = commit()  # the tree the copied solver was built from, before anything changes
     print(f"work: {work}; {args.end:g} s each, averages after {args.start:g} s", flush=True)
     results = {}
     for k in sorted(args.k):
@@ -164,7 +165,7 @@ def main():
     with open(os.path.join(args.out, f"{date}-coarse-graining.md"), "w") as handle:
         handle.write(
             f"# Coarse graining on the Goldschmidt bubbling bed ({date})\n\n"
-            f"Command: `{command}`  \nCommit: {commit()}  \nMachine: {platform.node()}, "
+            f"Command: `{command}`  \nCommit: {built_from}  \nMachine: {platform.node()}, "
             f"{os.cpu_count()} cores, {platform.processor() or platform.machine()}  \n"
             f"Runs: 0 to {args.end:g} s from a random fill, averages after {args.start:g} s; one process "
             "each, one after the other. What the figures are: bench/coarse_graining.py.\n\n"
