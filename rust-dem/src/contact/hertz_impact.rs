@@ -61,6 +61,16 @@ impl HertzImpact {
                 .powf(0.2)
     }
 
+    /// Twice the elastic energy stored at overlap `overlap` (m) per effective mass, m2/s2: what
+    /// the square of the approach rate loses on the way in to that overlap.
+    fn stored_speed_squared(&self, overlap: f64) -> f64 {
+        16.0 / 15.0
+            * self.effective_youngs_modulus
+            * self.effective_radius.sqrt()
+            * overlap.max(0.0).powf(2.5)
+            / self.effective_mass
+    }
+
     /// d(overlap)/dt and d(approach rate)/dt at overlap `overlap` (m) and approach rate `rate`
     /// (m/s): the repulsion decelerates the approach.
     fn rates(&self, overlap: f64, rate: f64) -> (f64, f64) {
@@ -90,13 +100,7 @@ impl HertzImpact {
     /// Follows the collision that is at overlap `overlap` (m) with approach rate `rate` (m/s,
     /// > 0 approaching): backwards to the first touch, forwards to the turning point.
     pub fn follow(&self, overlap: f64, rate: f64) -> Collision {
-        let guess = (rate * rate
-            + 16.0 / 15.0
-                * self.effective_youngs_modulus
-                * self.effective_radius.sqrt()
-                * overlap.max(0.0).powf(2.5)
-                / self.effective_mass)
-            .sqrt();
+        let guess = (rate * rate + self.stored_speed_squared(overlap)).sqrt();
         let h = self.elastic_duration(guess.max(f64::MIN_POSITIVE)) / STEPS_PER_COLLISION;
         let limit = 10 * STEPS_PER_COLLISION as usize;
         // Backwards: the last state with a positive overlap and the fraction of a step to zero.
@@ -180,14 +184,8 @@ mod tests {
             // 2.868 is the published factor to four figures (2.8683).
             assert!((collision.compression_time - half).abs() < 2e-4 * half);
             // Half-way in, backwards finds the approach speed again.
-            let midway = impact.follow(0.5 * largest, {
-                let stored = 16.0 / 15.0
-                    * impact.effective_youngs_modulus
-                    * impact.effective_radius.sqrt()
-                    * (0.5 * largest).powf(2.5)
-                    / impact.effective_mass;
-                (speed * speed - stored).sqrt()
-            });
+            let rate = (speed * speed - impact.stored_speed_squared(0.5 * largest)).sqrt();
+            let midway = impact.follow(0.5 * largest, rate);
             assert!((midway.approach_speed - speed).abs() < 1e-6 * speed);
             assert!((midway.max_overlap - largest).abs() < 1e-6 * largest);
         }
@@ -200,12 +198,7 @@ mod tests {
         let speed = 2.0;
         let largest = impact.elastic_max_overlap(speed);
         let half = 0.5 * largest;
-        let stored = 16.0 / 15.0
-            * impact.effective_youngs_modulus
-            * impact.effective_radius.sqrt()
-            * half.powf(2.5)
-            / impact.effective_mass;
-        let rate = (speed * speed - stored).sqrt();
+        let rate = (speed * speed - impact.stored_speed_squared(half)).sqrt();
         let out = impact.follow(half, -rate);
         assert!((out.max_overlap - largest).abs() < 1e-6 * largest);
         assert!((out.approach_speed - speed).abs() < 1e-6 * speed);
