@@ -10,5 +10,4 @@ cd "$here/../rust-dem"
 line=$(cargo run --quiet --release --example vtp_sample -- "$out")
 echo "$line"
 count=${line%% *}
-if command -v xvfb-run >/dev/null 2>&1; then runner="xvfb-run -a pvbatch"; else runner=pvbatch; fi
-$runner "$here/check_vtp_paraview.py" "$out/particles.vtp.series" "$count"
+"$here/../tools/pvbatch-headless" "$here/check_vtp_paraview.py" "$out/particles.vtp.series" "$count"

@@ -9,7 +9,7 @@
 #                already, it continues from its latest time (startFrom latestTime) up to --end
 #   --no-run     only regenerate the figures from the run in --work DIR
 # Needs the build (./Allrun --build-only), Debian's python3-matplotlib, and ParaView's pvbatch
-# with xvfb-run for the snapshots. Prints the CPU time of the run (the solver's ExecutionTime).
+# with tools/pvbatch-headless for the snapshots. Prints the CPU time of the run (the solver's ExecutionTime).
 set -euo pipefail
 here=$(cd "${0%/*}" && pwd -P)
 root=$(dirname "$here")
@@ -53,5 +53,5 @@ from foam_case import copy_case; copy_case('$case_dir', '$work')"
 fi
 
 /usr/bin/python3 "$case_dir/plotProfiles.py" "$work" --start "$start"
-xvfb-run -a pvbatch "$case_dir/snapshot.py" "$work" 0.08
+"$here/../tools/pvbatch-headless" "$case_dir/snapshot.py" "$work" 0.08
 echo "Figures in $case_dir; the run in $work"

@@ -26,4 +26,4 @@ done
 . "$here/../build/env.sh"
 case="$here/../cases/notchedDisc"
 "$case/Allrun" "${options[@]}"
-xvfb-run -a pvbatch "$case/snapshot.py"
+"$here/../tools/pvbatch-headless" "$case/snapshot.py"

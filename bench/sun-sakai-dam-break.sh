@@ -77,4 +77,4 @@ do
 done
 
 /usr/bin/python3 "$case/plot.py" "$work"
-[ ! -d "$work/coarse" ] || xvfb-run -a pvbatch "$case/snapshot.py" "$work/coarse" "$case"
+[ ! -d "$work/coarse" ] || "$root/tools/pvbatch-headless" "$case/snapshot.py" "$work/coarse" "$case"

@@ -8,7 +8,7 @@
 #   --end T      simulated seconds of spouting instead of the full 5 s (a shorter check)
 #   --start T    start of the time averages, s (default 1)
 #   --work DIR   where the runs go (default build/zhangSpoutedBed); kept afterwards
-# Needs a built solver (./Allrun --build-only), ParaView (pvbatch) and xvfb-run.
+# Needs a built solver (./Allrun --build-only), ParaView (pvbatch) and Xvfb (tools/pvbatch-headless).
 set -euo pipefail
 here=$(cd "${0%/*}" && pwd -P)
 root="$here/.."
@@ -54,9 +54,4 @@ do
 done
 
 /usr/bin/python3 "$case/plot.py" --start "$start" "${runs[@]}"
-# tried twice: the X server of xvfb-run now and then refuses the first connection
-for attempt in 1 2
-do
-    xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch "$case/snapshot.py" "$work/Hb0.124-Ug15" "$case/snapshot.png" && break
-    [ "$attempt" = 2 ] && exit 1
-done
+"$root/tools/pvbatch-headless" "$case/snapshot.py" "$work/Hb0.124-Ug15" "$case/snapshot.png"

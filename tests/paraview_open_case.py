@@ -1,6 +1,6 @@
 # Opens a finished demIsoFoam case the way a user does in ParaView and reports what ParaView read.
 # Run by tests/test_paraview.py (not a test itself):
-#     xvfb-run -a pvbatch tests/paraview_open_case.py <case>/<name>.foam <series> <png> <json>
+#     tools/pvbatch-headless tests/paraview_open_case.py <case>/<name>.foam <series> <png> <json>
 # The fluid goes through ParaView's OpenFOAM reader (cell data, internal mesh), the particles
 # through the VTK .series index; the last time of each is rendered to <png> (fluid coloured by
 # alpha.water, particles as points), and the particle arrays of the last time as ParaView read

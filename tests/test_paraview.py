@@ -1,4 +1,4 @@
-"""The output opens in ParaView: `xvfb-run -a pvbatch` on a small finished
+"""The output opens in ParaView: pvbatch (under tools/pvbatch-headless) on a small finished
 case reads the fluid through ParaView's OpenFOAM reader and the particles
 (zlib-compressed VTK PolyData) through their VTK .series, and renders a PNG.
 The project's own particle reader (tools/vtp_particles.py) reads the same
@@ -13,7 +13,7 @@ lattice is 29 x 14 x 5 = 2030); the void fraction must lie in
 [voidFractionMin, 1] (voidFractionMin from the case's demProperties) and
 equal, to float precision, what the solver wrote in the last time directory.
 
-Needs ParaView (pvbatch) and xvfb-run (Debian packages paraview, xvfb,
+Needs ParaView (pvbatch) and an X server (Debian packages paraview, xvfb,
 xauth; ./Allrun installs them, also under CI=true). Missing ones make the
 test fail, not skip. Cost: about 10 s (pvbatch start-up and rendering).
 """
@@ -32,10 +32,11 @@ from conftest import CASES, ROOT, TESTS
 from foam_case import copy_case, read_internal_field, set_entry, time_dirs
 
 N_CELLS = 400
+PVBATCH_HEADLESS = os.path.join(ROOT, "tools", "pvbatch-headless")
 
 
 def _tools(foam):
-    missing = [name for name in ("pvbatch", "xvfb-run") if shutil.which(name, path=foam.env.get("PATH")) is None]
+    missing = [name for name in ("pvbatch", "Xvfb", "xauth") if shutil.which(name, path=foam.env.get("PATH")) is None]
     if missing:
         pytest.fail(
             "ParaView test needs " + " and ".join(missing) + " on PATH: install the Debian packages "
@@ -69,16 +70,9 @@ def test_case_opens_in_paraview(foam, tmp_path):
     series = os.path.join(case, "particles", "particles.vtp.series")
     png = os.path.join(case, "particleDamBreak.png")
     arrays_file = os.path.join(case, "paraview-particles.json")
-    command = ["xvfb-run", "-a", "pvbatch", os.path.join(TESTS, "paraview_open_case.py"), foam_file, series, png,
-               arrays_file]
+    command = [PVBATCH_HEADLESS, os.path.join(TESTS, "paraview_open_case.py"), foam_file, series, png, arrays_file]
     result = subprocess.run(command, env=foam.env, capture_output=True, text=True, timeout=600)
     output = result.stdout + result.stderr
-    if result.returncode != 0 and "PARAVIEW_RESULT" not in output:
-        # The X server of xvfb-run can abort while it starts on a freshly installed xvfb:
-        # one more attempt; a real failure fails twice.
-        print(f"pvbatch attempt 1 failed (status {result.returncode}), retrying:\n{output[-1500:]}")
-        result = subprocess.run(command, env=foam.env, capture_output=True, text=True, timeout=600)
-        output = "(attempt 2)\n" + result.stdout + result.stderr
     with open(os.path.join(case, "log.pvbatch"), "w") as handle:
         handle.write(output)
     lines = [line for line in output.splitlines() if line.startswith("PARAVIEW_RESULT ")]

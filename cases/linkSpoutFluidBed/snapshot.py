@@ -1,5 +1,5 @@
 # ParaView snapshots of the spout-fluid bed, rendered headless:
-#     xvfb-run -a pvbatch snapshot.py [case directory] [time]
+#     ../../tools/pvbatch-headless snapshot.py [case directory] [time]
 # (default: this directory, t = 0.08 s, the time of the paper's Fig. 4).
 # Writes next to this script
 #   spoutAnnulus.png  the spout-annulus interface: the iso-surface of solid
@@ -82,7 +82,7 @@ back_half.ClipType.Normal = [0, 1, 0]
 back_half.Invert = 0
 
 
-# One view for both pictures (pvbatch under xvfb-run renders one window)
+# One view for both pictures (pvbatch without a display renders one window)
 def setup_view():
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [560, 900]

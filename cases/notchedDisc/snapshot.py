@@ -3,7 +3,7 @@ the isoAdvector run, its interface (the alpha.water = 0.5 surface) in green,
 MULES's in blue and the initial interface in black, on the finest mesh with
 both free runs finished.
 
-    xvfb-run -a pvbatch snapshot.py        # writes snapshot.png next to this file
+    ../../tools/pvbatch-headless snapshot.py        # writes snapshot.png next to this file
 """
 
 import os

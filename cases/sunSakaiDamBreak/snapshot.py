@@ -1,6 +1,6 @@
 # ParaView snapshots of a sunSakaiDamBreak run: the particles as spheres of their diameter,
 # coloured by speed, and the interface as the alpha.water = 0.5 surface, in the tank's outline.
-#     xvfb-run -a pvbatch snapshot.py CASE OUTDIR [TIME ...]
+#     ../../tools/pvbatch-headless snapshot.py CASE OUTDIR [TIME ...]
 # writes OUTDIR/snapshot_<time>.png for each TIME (default 0.1 0.2 0.3 0.4 s, the paper's
 # Figure 7) and prints each file's path. CASE is a run of this case (its own directory, or a
 # copy such as bench/sun-sakai-dam-break.sh makes); the fluid is read through CASE/<name>.foam

@@ -3,7 +3,7 @@
 # wall (grey: the cone's inclined walls show as its edges), on the right, shifted by 0.24 m, the
 # gas's void fraction on the mid-plane (y = 18 mm; single-phase, so the void fraction is the
 # whole fluid), where the spout shows as the dilute channel above the slot.
-#     xvfb-run -a pvbatch snapshot.py <run directory> <png>
+#     ../../tools/pvbatch-headless snapshot.py <run directory> <png>
 import os
 import sys
 
