@@ -108,28 +108,6 @@ particles
 particleWalls       (inlet outlet walls frontAndBack);
 """
 
-# The inlet's energy flux: sum over its faces of p phi (p in Pa, single-phase), every step
-FUNCTIONS = """
-functions
-{
-    inletWork
-    {
-        type            surfaceFieldValue;
-        libs            ("libfieldFunctionObjects.so");
-        writeControl    timeStep;
-        writeInterval   1;
-        log             false;
-        writeFields     false;
-        regionType      patch;
-        name            inlet;
-        operation       weightedSum;
-        weightField     phi;
-        fields          (p);
-    }
-}
-"""
-
-
 def cells(ratio):
     """(nx, ny, nz) of the column for dx = ratio dp."""
     dx = ratio * DP
@@ -152,7 +130,8 @@ def prepare(work, ratio, fraction, courant, end):
     with open(control) as handle:
         text = handle.read()
     with open(control, "w") as handle:
-        handle.write(text[:text.index("\nfunctions") + 1] + FUNCTIONS)
+        handle.write(text[:text.index("\nfunctions") + 1] + "functions\n{"
+                     + run_bounds.inlet_work_function("inlet") + "}\n")
     for key, value in (("endTime", end), ("writeInterval", end), ("deltaT", 1e-5),
                        ("maxCo", courant), ("maxDeltaT", 0.01)):
         set_entry(control, key, str(value))
@@ -167,21 +146,12 @@ def prepare(work, ratio, fraction, courant, end):
     return case
 
 
-def energy_bound(case, end):
+def energy_bound(case):
     """The largest kinetic energy the particles can have by each step (J): the bed's potential
-    energy above the floor, plus the inlet's pressure work and kinetic-energy flux so far."""
-    mass = RHO_P * math.pi * DP**3 / 6
-    potential = COUNT * mass * G * FILL_TOP
-    area = WIDTH * DEPTH
-    flux = U_SUPERFICIAL * area
-    # the interstitial inlet speed is U / eps <= U / voidFractionMin
-    kinetic_power = 0.5 * RHO_G * (U_SUPERFICIAL / EPS_MIN) ** 2 * flux
-    path = os.path.join(case, "postProcessing", "inletWork", "0", "surfaceFieldValue.dat")
-    table = np.loadtxt(path, ndmin=2)
-    times, work = table[:, 0], -table[:, 1]          # phi < 0 into the domain
-    steps = np.diff(np.concatenate(([0.0], times)))
-    pressure_work = np.cumsum(np.maximum(work, 0) * steps)
-    return times, potential + pressure_work + kinetic_power * times
+    energy above the floor, plus what the inlet has put in (tools/run_bounds.py)."""
+    potential = COUNT * RHO_P * math.pi * DP**3 / 6 * G * FILL_TOP
+    times, energy = run_bounds.inlet_energy(case, RHO_G, U_SUPERFICIAL, WIDTH * DEPTH, EPS_MIN)
+    return times, potential + energy
 
 
 def run(case, solver, end):
@@ -200,7 +170,7 @@ def run(case, solver, end):
     result = {"outcome": verdict.outcome, "reason": verdict.reason, "cpu": cpu, "wall": wall,
               "reached": reached, "steps": int(len(stats.get("time", [])))}
     if verdict.outcome == "bounded":
-        times, bound = energy_bound(case, end)
+        times, bound = energy_bound(case)
         energy = np.interp(times, stats["time"], stats["kineticEnergy"])
         result["energy_share"] = float(np.max(energy / bound))
         if result["energy_share"] > 1:

@@ -70,7 +70,8 @@ class Foam:
 
     def run(self, case, application, *args, expect_failure=False):
         """Run an application in case, log to case/log.<application>; returns
-        the log text. Fails the test on an unexpected exit status."""
+        the log text. Fails the test on an unexpected exit status: expect_failure
+        True wants a non-zero one, False zero, None takes either."""
         executable = self.solver if application == "demIsoFoam" else self.tool(application)
         result = subprocess.run(
             [executable, "-case", str(case), *args],
@@ -81,7 +82,9 @@ class Foam:
         log = result.stdout + result.stderr
         with open(os.path.join(case, f"log.{application}"), "w") as handle:
             handle.write(log)
-        if expect_failure:
+        if expect_failure is None:
+            pass
+        elif expect_failure:
             if result.returncode == 0:
                 pytest.fail(f"{application} in {case} succeeded, expected a FatalError")
         elif result.returncode != 0:

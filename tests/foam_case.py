@@ -94,6 +94,28 @@ def set_entry(path, key, value):
         handle.write(text)
 
 
+def close_atmosphere(case, patch="atmosphere"):
+    """Makes the open top `patch` of a restored two-phase case (0/U, 0/p_rgh,
+    0/alpha.water) a closed wall, and fixes the pressure level the closed box
+    then needs (pRefCell 0, pRefValue 0 in PIMPLE). An open top with water near
+    it lets a pool on a coarse 3-D mesh start moving by itself."""
+    for field, condition in (("U", "type noSlip;"),
+                             ("p_rgh", "type fixedFluxPressure; value uniform 0;"),
+                             ("alpha.water", "type zeroGradient;")):
+        path = os.path.join(case, "0", field)
+        with open(path) as handle:
+            text = handle.read()
+        text, count = re.subn(patch + r"\s*\{[^}]*\}", patch + " { " + condition + " }", text)
+        assert count == 1, f"{path}: no patch {patch}"
+        with open(path, "w") as handle:
+            handle.write(text)
+    solution = os.path.join(case, "system", "fvSolution")
+    with open(solution) as handle:
+        text = handle.read()
+    with open(solution, "w") as handle:
+        handle.write(re.sub(r"(PIMPLE\s*\{)", r"\1\n    pRefCell 0;\n    pRefValue 0;", text))
+
+
 def committed_files(case):
     """The files git tracks under `case`, relative to it, or None when `case`
     is not in a git checkout (an unpacked release, say)."""

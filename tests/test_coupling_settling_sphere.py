@@ -21,13 +21,12 @@ buoyancy is the pressureGradient force -V_p grad p of the hydrostatic p.
 
 import math
 import os
-import re
 
 import numpy as np
 import pytest
 
 from conftest import CASES
-from foam_case import copy_case, set_entry
+from foam_case import close_atmosphere, copy_case, set_entry
 
 RHO_P, RHO_F, MU, D, G = 2500.0, 1000.0, 1.0e-3, 0.002, 9.81
 
@@ -116,19 +115,7 @@ def test_sphere_reaches_the_di_felice_terminal_velocity(foam, tmp_path, k):
     # A closed box (the open top of particleDamBreak, on this coarse 3-D mesh,
     # lets the pool start moving by itself: max Co 0.03 after 20 steps
     # without particles, seen while writing this test)
-    for field, condition in (("U", "type noSlip;"), ("p_rgh", "type fixedFluxPressure; value uniform 0;"),
-                             ("alpha.water", "type zeroGradient;")):
-        path = os.path.join(case, "0", field)
-        with open(path) as handle:
-            text = handle.read()
-        text = re.sub(r"atmosphere\s*\{[^}]*\}", "atmosphere { " + condition + " }", text)
-        with open(path, "w") as handle:
-            handle.write(text)
-    solution = os.path.join(case, "system", "fvSolution")
-    with open(solution) as handle:
-        text = handle.read()
-    with open(solution, "w") as handle:
-        handle.write(re.sub(r"(PIMPLE\s*\{)", r"\1\n    pRefCell 0;\n    pRefValue 0;", text))
+    close_atmosphere(case)
     foam.run(case, "blockMesh")
     foam.run(case, "setFields")
     foam.run(case, "demIsoFoam")

@@ -16,7 +16,9 @@ A run is *bounded* when it ends normally and every step and written time holds:
 - no `nan` or `inf` in any written text file (fields, tables; particle files and
   restart states are binary and left out), and a finite kinetic energy every step.
 A physical bound on the particles' kinetic energy depends on the scene; the caller
-checks it on `dem_stats(case)["kineticEnergy"]`.
+checks it on `dem_stats(case)["kineticEnergy"]`. For a scene fed by an inlet,
+`inlet_work_function` (a function object for system/controlDict) and `inlet_energy` give
+the most the inlet can have put in: its pressure work plus its kinetic-energy flux.
 
 A run *stopped* when the log holds "FOAM FATAL ERROR" and the time directories written
 before it hold no nan or inf; `stop_reason` names the cause from the message (the
@@ -107,6 +109,42 @@ def alpha_range(case, field="alpha.water"):
     return (low, high) if seen else None
 
 
+def inlet_work_function(patch, name="inletWork"):
+    """A controlDict `functions` entry writing sum(p phi) over `patch` every step (W in a
+    single-phase case, whose p is in Pa), for `inlet_energy`."""
+    return f"""
+    {name}
+    {{
+        type            surfaceFieldValue;
+        libs            ("libfieldFunctionObjects.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        log             false;
+        writeFields     false;
+        regionType      patch;
+        name            {patch};
+        operation       weightedSum;
+        weightField     phi;
+        fields          (p);
+    }}
+"""
+
+
+def inlet_energy(case, density, superficial_velocity, area, void_fraction_min, name="inletWork"):
+    """(times, energy): the most the inlet has put into the domain by each step (J): the
+    pressure work sum(p phi) dt of `inlet_work_function` (where it feeds the domain) plus
+    the kinetic-energy flux 1/2 rho (U / eps)^2 U A dt, the interstitial speed U / eps at
+    its largest, eps = voidFractionMin."""
+    path = os.path.join(case, "postProcessing", name, "0", "surfaceFieldValue.dat")
+    table = np.loadtxt(path, ndmin=2)
+    times, power = table[:, 0], -table[:, 1]          # phi < 0 into the domain
+    steps = np.diff(np.concatenate(([0.0], times)))
+    pressure_work = np.cumsum(np.maximum(power, 0) * steps)
+    kinetic_power = (0.5 * density * (superficial_velocity / void_fraction_min) ** 2
+                     * superficial_velocity * area)
+    return times, pressure_work + kinetic_power * times
+
+
 def fatal_message(log_text):
     """The text from "FOAM FATAL ERROR" on, or None."""
     if FATAL not in log_text:
@@ -136,7 +174,7 @@ def bounds_broken(case, void_fraction_min):
         if eps_min.min() < void_fraction_min - EPS_TOLERANCE:
             return f"voidfraction {eps_min.min():.6g} below voidFractionMin {void_fraction_min}"
         if eps_max.max() > 1 + EPS_TOLERANCE:
-            return f"voidfraction {eps_max.max():.6g} above 1"
+            return f"voidfraction {eps_max.max():.9g} above 1"
     alpha = alpha_range(case)
     if alpha is not None:
         if alpha[0] < -ALPHA_TOLERANCE or alpha[1] > 1 + ALPHA_TOLERANCE:
