@@ -7,7 +7,8 @@
 #   --end T        simulated seconds of each run (default 0.1)
 #   --work DIR     scratch directory (default a new one under /tmp); given again, it continues
 #   --only TEXT    only the runs whose name (r<dx/dp>_chi<fraction>_co<maxCo>) contains TEXT
-# Needs a built solver (./Allrun --build-only). Costs about 30 min of CPU with the defaults.
+#   --smoothing L  every run with diffusion smoothing of length L (m); results named ...-smoothing.md
+# Needs a built solver (./Allrun --build-only). Costs about 13 min of CPU with the defaults.
 set -euo pipefail
 here=$(cd "${0%/*}" && pwd -P)
 if [ -f "$here/../build/env.sh" ]; then

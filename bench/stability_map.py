@@ -89,7 +89,7 @@ DEM_PROPERTIES = """FoamFile {{ version 2.0; format ascii; class dictionary; obj
 coupling            twoWay;
 voidFractionModel   divided;
 voidFractionMin     {eps_min};
-smoothing           {{ type none; }}
+smoothing           {smoothing}
 demTimeStepFraction {fraction};
 dragModel           Gidaspow;
 forces              (pressureGradient viscousStress);
@@ -114,7 +114,7 @@ def cells(ratio):
     return (max(1, round(WIDTH / dx)), max(1, round(HEIGHT / dx)), max(1, round(DEPTH / dx)))
 
 
-def prepare(work, ratio, fraction, courant, end):
+def prepare(work, ratio, fraction, courant, end, smoothing):
     name = f"r{ratio:g}_chi{fraction:g}_co{courant:g}"
     case = os.path.join(work, name)
     if os.path.isdir(case):
@@ -124,7 +124,8 @@ def prepare(work, ratio, fraction, courant, end):
     with open(os.path.join(case, "system", "blockMeshDict"), "w") as handle:
         handle.write(BLOCK_MESH.format(w=WIDTH, h=HEIGHT, d=DEPTH, nx=nx, ny=ny, nz=nz))
     with open(os.path.join(case, "constant", "demProperties"), "w") as handle:
-        handle.write(DEM_PROPERTIES.format(eps_min=EPS_MIN, fraction=fraction, rho_p=RHO_P, e=E,
+        entry = f"{{ type diffusion; length {smoothing:g}; }}" if smoothing else "{ type none; }"
+        handle.write(DEM_PROPERTIES.format(eps_min=EPS_MIN, fraction=fraction, rho_p=RHO_P, e=E, smoothing=entry,
                                            box=FILL_BOX, count=COUNT, dp=DP))
     control = os.path.join(case, "system", "controlDict")
     with open(control) as handle:
@@ -243,11 +244,14 @@ def write_report(results, args, path_md, path_png):
     lines = [
         f"# Stability map of demIsoFoam's settings ({args.date})",
         "",
-        f"Command: `bash bench/stability-map.sh --end {args.end:g}`  ",
+        "Command: `bash bench/stability-map.sh --end {:g}{}{}`  ".format(
+            args.end, f" --smoothing {args.smoothing:g}" if args.smoothing else "",
+            f" --only {args.only}" if args.only else ""),
         f"Commit: {git('rev-parse', '--short', 'HEAD')} (the solver: `{shutil.which('demIsoFoam')}`)  ",
         f"Machine: {machine()}, Debian 12, shared with other runs (CPU times, not wall times)  ",
         f"Runs: {len(results)}, each from rest to {args.end:g} s, one after the other; "
         f"{total_cpu:.0f} s CPU in all. The set-up and the classification: bench/stability_map.py.",
+        "Smoothing: " + (f"diffusion, lambda = {args.smoothing:g} m" if args.smoothing else "none") + "  ",
         "",
         f"![the two maps]({os.path.basename(path_png)})",
         "",
@@ -281,6 +285,9 @@ def main():
     parser.add_argument("--work", help="scratch directory (default a new one under /tmp); "
                         "an existing one continues where it stopped")
     parser.add_argument("--only", help="run only the cases whose name contains this (e.g. r0.5_)")
+    parser.add_argument("--smoothing", type=float, default=0.0,
+                        help="smoothing length lambda (m) of every run (default none); the "
+                        "results are then named <date>-stability-map-smoothing.md/png")
     parser.add_argument("--date", default=datetime.date.today().isoformat())
     args = parser.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="stability-map-")
@@ -297,14 +304,15 @@ def main():
         name = f"r{ratio:g}_chi{chi:g}_co{co:g}"
         if name in results or (args.only and args.only not in name):
             continue
-        case = prepare(work, ratio, chi, co, args.end)
+        case = prepare(work, ratio, chi, co, args.end, args.smoothing)
         results[name] = run(case, solver, args.end)
         print(f"{name}: {short(results[name])} ({results[name]['cpu']:.1f} s CPU)", flush=True)
         with open(store, "w") as handle:
             json.dump(results, handle, indent=1)
     out = os.path.join(HERE, "results")
-    path_md = os.path.join(out, f"{args.date}-stability-map.md")
-    path_png = os.path.join(out, f"{args.date}-stability-map.png")
+    name = f"{args.date}-stability-map" + ("-smoothing" if args.smoothing else "")
+    path_md = os.path.join(out, name + ".md")
+    path_png = os.path.join(out, name + ".png")
     plot(results, path_png)
     write_report(results, args, path_md, path_png)
     print(f"wrote {path_md} and {path_png}")
