@@ -329,6 +329,7 @@ def test_jet_into_soft_beads_stops_naming_the_youngs_modulus(foam, tmp_path):
     foam.run(case, "blockMesh")
     log = foam.run(case, "demIsoFoam", expect_failure=True)
     message = assert_stopped(case, log, ["overlap: youngsModulus"])
+    assert time_dirs(case), "the jet reaches the screen after the first write (every 5 ms)"
     flat = " ".join(message.split())
     value = re.search(r"Raise the Young's modulus \(youngsModulus\) of the materials in contact "
                       r"[0-9.]+ times, to ([0-9.e+]+) Pa", flat)

@@ -93,7 +93,7 @@ def test_nan_in_a_field(tmp_path):
     ("The fluid solution became unstable at time 0.04:\n    Likely cause: not the time step "
      "(Courant number 0.3): the void fraction reaches voidFractionMin 0.3", "fluid: voidFractionMin (smoothing)"),
     ("Something else went wrong\n    in the mesh\n", "other: Something else went wrong"),
-])
+], ids=["youngsModulus", "demTimeStepFraction", "maxCo", "voidFractionMin", "other"])
 def test_stop_and_its_cause(tmp_path, message, reason):
     case = make_case(tmp_path)
     log = "Time = 0.001\n\n--> FOAM FATAL ERROR: (openfoam-1912)\n" + message + "\n\nFOAM exiting\n"
