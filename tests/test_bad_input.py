@@ -114,6 +114,8 @@ def test_misspelt_entry(foam, case):
          "Valid: 0 < voidFractionMin < 1"),
         ("coupling off;\ndemTimeStepFraction 0.8;\n", "'demTimeStepFraction' is 0.8",
          "Valid: 0 < demTimeStepFraction <= 0.5"),
+        ("coupling off;\ndragAveragingRadius 0.2;\n", "'dragAveragingRadius' is 0.2",
+         "Valid: 0 (the void fraction of the particle's own cells) or 0.5 to 20"),
         ("coupling off;\nparticleWriteInterval 0;\n", "'particleWriteInterval' is 0",
          "Valid: the particle output interval in s of simulated time, > 0 (leave the entry "
          "out to write the particles at the fluid's write times)"),
@@ -121,7 +123,7 @@ def test_misspelt_entry(foam, case):
          "Valid: the particle output interval in s of simulated time, > 0"),
     ],
     ids=["coupling", "voidFractionModel", "interpolation", "smoothing-type", "smoothing-keyword",
-         "smoothing-length", "voidFractionMin", "demTimeStepFraction",
+         "smoothing-length", "voidFractionMin", "demTimeStepFraction", "dragAveragingRadius",
          "particleWriteInterval-zero", "particleWriteInterval-negative"],
 )
 def test_unknown_choice_or_range(foam, case, body, entry, valid):

@@ -5,7 +5,10 @@
 // time directory written before stays as it was.
 //
 // It stops when U, p_rgh, alpha or voidfraction holds a value that is not
-// finite, when voidfraction leaves (0, 1] or alpha leaves [-0.5, 1.5], or
+// finite, when voidfraction leaves (0, 1] or alpha leaves [-0.5, 1.5], when
+// |U| exceeds 1e4 m/s (faster than sound in any liquid: an incompressible
+// solution that fast has run away, even while adjustTimeStep keeps the
+// Courant number low by cutting deltaT by orders of magnitude), or
 // when the flow Courant number of the new velocity exceeds
 // max(100, 10 maxCo): the fluid then crosses that many cells in one step,
 // which neither the explicit interface advection nor the PIMPLE iteration
@@ -21,6 +24,7 @@ if (cloud.solvesFluid())
     const demBridge::fpTrapGuard guard;
 
     const scalar coStop = max(scalar(100), 10*maxCo);
+    const scalar runawaySpeed = 1e4;
 
     word badField;
     label badCell = -1;
@@ -73,8 +77,25 @@ if (cloud.solvesFluid())
             badWhat = "not finite";
             break;
         }
+        if (magSqr(u) > sqr(runawaySpeed))
+        {
+            badField = "|" + U.name() + "|";
+            badCell = celli;
+            badValue = mag(u);
+            badWhat =
+                "above 1e4 m/s, faster than sound in any liquid: the solution"
+                " has run away";
+            break;
+        }
     }
-    scanScalar(p_rgh.name(), p_rgh, -GREAT, GREAT, "");
+    scanScalar
+    (
+        p_rgh.name(),
+        p_rgh,
+        -GREAT,
+        GREAT,
+        "[-1e15, 1e15] Pa (the solution has run away)"
+    );
     if (twoPhase)
     {
         scanScalar
@@ -190,7 +211,8 @@ if (cloud.solvesFluid())
                 << " (constant/demProperties),"
                 << " so cells are small against the particles; use"
                 << " smoothing { type diffusion; length <3 d_p>; } or a"
-                << " coarser mesh";
+                << " coarser mesh (dragAveragingRadius 3 corrects the drag"
+                << " on such cells but not the fluid's void fraction)";
         }
         else
         {

@@ -174,6 +174,9 @@ pub mod ffi {
         /// `coarseGraining` k (>= 1): each sphere a parcel of k times the fills' diameters,
         /// standing for k^3 real particles.
         pub coarse_graining: f64,
+        /// `dragAveragingRadius`, in particle diameters: 0, or the radius of the sphere the
+        /// drag's void fraction is averaged over.
+        pub drag_averaging_radius: f64,
     }
 
     /// One entry of `materials` in demProperties (SI units; see rust-dem `Material`).

@@ -122,6 +122,7 @@ pub(crate) fn cfd_dem_settings(
         drag: drag_model(drag),
         forces: forces.iter().map(|f| fluid_force(*f)).collect(),
         coarse_graining: settings.coarse_graining,
+        drag_averaging_radius: settings.drag_averaging_radius,
     }
 }
 
@@ -157,6 +158,7 @@ pub fn default_settings() -> ffi::CouplingSettings {
         smoothing_length,
         dem_time_step_fraction: defaults.dem_time_step_fraction,
         coarse_graining: defaults.coarse_graining,
+        drag_averaging_radius: defaults.drag_averaging_radius,
         interpolation: match mapping.interpolation {
             InterpolationScheme::MappingWeights => ffi::Interpolation::MappingWeights,
             InterpolationScheme::Cell => ffi::Interpolation::Cell,

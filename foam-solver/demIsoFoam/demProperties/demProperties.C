@@ -183,6 +183,7 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
             "particles",
             "particleWriteInterval",
             "coarseGraining",
+            "dragAveragingRadius",
             // the particle side (readParticles)
             "materials",
             "particleWalls",
@@ -321,6 +322,28 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
         "coarseGraining >= 1 (each sphere a parcel of k real diameters standing"
         " for k^3 real particles; 1: none)"
     );
+
+    const string averagingValid
+    (
+        "0 (the void fraction of the particle's own cells) or 0.5 to 20"
+        " (the radius, in particle diameters, of the sphere the drag's void"
+        " fraction is averaged over)"
+    );
+    settings_.drag_averaging_radius = readBounded
+    (
+        dict,
+        "dragAveragingRadius",
+        settings_.drag_averaging_radius,
+        -SMALL,
+        20,
+        true,
+        averagingValid
+    );
+    if (settings_.drag_averaging_radius != 0)
+    {
+        // Between 0 and 0.5 refused with the same message
+        readBounded(dict, "dragAveragingRadius", 0, 0.5 - SMALL, 20, true, averagingValid);
+    }
 
     if (dict.found("particleWriteInterval", keyType::LITERAL))
     {
@@ -589,6 +612,7 @@ void Foam::demProperties::print(Ostream& os) const
         << "; length " << settings_.smoothing_length << "; }" << nl
         << "    demTimeStepFraction  " << settings_.dem_time_step_fraction << nl
         << "    coarseGraining       " << settings_.coarse_graining << nl
+        << "    dragAveragingRadius  " << settings_.drag_averaging_radius << nl
         << "    particleWriteInterval ";
     if (particleWriteInterval_ > 0)
     {

@@ -20,6 +20,7 @@ use super::fluid_force::FluidForce;
 /// | drag                   | `dragModel`           | `DiFelice`       |
 /// | forces                 | `forces`              | both             |
 /// | coarse_graining        | `coarseGraining`      | 1                |
+/// | drag_averaging_radius  | `dragAveragingRadius` | 0                |
 #[derive(Debug, Clone, PartialEq)]
 pub struct CfdDemSettings {
     /// `coupling`.
@@ -36,7 +37,19 @@ pub struct CfdDemSettings {
     /// for k^3 of them; its drag is k^3 times that of a real particle of diameter d / k
     /// (Bierwisch et al. 2009; Radl et al. 2011). 1 simulates every particle.
     pub coarse_graining: f64,
+    /// `dragAveragingRadius`, in particle diameters: the drag sees the void fraction averaged
+    /// over a sphere of this radius around the particle ([`SphereAverage`]); 0 takes it from
+    /// the cells the particle maps into, which on cells smaller than about 2 diameters holds
+    /// mostly the particle's own volume.
+    ///
+    /// [`SphereAverage`]: crate::coupling::void_fraction::SphereAverage
+    pub drag_averaging_radius: f64,
 }
+
+/// The range of `dragAveragingRadius` other than 0, in particle diameters: below half a diameter
+/// the sphere lies inside the particle; beyond 20 each average visits some 10^5 cells per
+/// particle on cells of half a diameter.
+pub const DRAG_AVERAGING_RADIUS_RANGE: (f64, f64) = (0.5, 20.0);
 
 impl Default for CfdDemSettings {
     /// The defaults demIsoFoam prints and uses when an entry is left out.
@@ -54,6 +67,7 @@ impl Default for CfdDemSettings {
             drag: DragModel::DiFelice,
             forces: FluidForce::ALL.to_vec(),
             coarse_graining: 1.0,
+            drag_averaging_radius: 0.0,
         }
     }
 }
@@ -75,6 +89,14 @@ impl CfdDemSettings {
             self.coarse_graining,
             ">= 1 (1: no coarse graining)",
             self.coarse_graining >= 1.0 && self.coarse_graining.is_finite(),
+        )?;
+        let (low, high) = DRAG_AVERAGING_RADIUS_RANGE;
+        let radius = self.drag_averaging_radius;
+        check_range(
+            "dragAveragingRadius",
+            radius,
+            &format!("0 (the particle's own cells) or {low} to {high} particle diameters"),
+            radius == 0.0 || (low..=high).contains(&radius),
         )?;
         let eps_min = self.mapping.void_fraction_min;
         check_range(
@@ -112,7 +134,12 @@ mod tests {
 
     #[test]
     fn out_of_range_numbers_name_the_entry() {
-        let cases: [(fn(&mut CfdDemSettings), &str); 4] = [
+        let cases: [(fn(&mut CfdDemSettings), &str); 6] = [
+            (|s| s.drag_averaging_radius = 0.2, "dragAveragingRadius"),
+            (
+                |s| s.drag_averaging_radius = f64::NAN,
+                "dragAveragingRadius",
+            ),
             (|s| s.mapping.void_fraction_min = 1.0, "voidFractionMin"),
             (
                 |s| s.dem_time_step_fraction = f64::NAN,

@@ -23,7 +23,7 @@ use nalgebra::Vector3;
 
 use crate::coupling::drag::DragInput;
 use crate::coupling::fluid_forces::{pressure_gradient_force, viscous_stress_force};
-use crate::coupling::void_fraction::{sphere_volume, MappingResult};
+use crate::coupling::void_fraction::{sphere_volume, MappingResult, SphereAverage};
 use crate::coupling::{FoamMesh, MappedParticles, MeshCoupling};
 use crate::output::{ParticleFrame, VtpSeries};
 use crate::simulation::Simulation;
@@ -74,6 +74,8 @@ pub struct CfdDem {
     pub(crate) mesh_coupling: MeshCoupling,
     pub(crate) settings: CfdDemSettings,
     pub(crate) last: Option<LaggedExchange>,
+    /// The cells binned for the drag's void fraction (with `dragAveragingRadius` > 0).
+    pub(crate) drag_average: Option<SphereAverage>,
 }
 
 /// Weighted average of a cell field over the cells particle i maps into (None: outside the mesh).
@@ -123,11 +125,14 @@ impl CfdDem {
         settings.validate().map_err(CfdDemError::Input)?;
         let mesh_coupling =
             MeshCoupling::new(mesh, settings.mapping).map_err(in_coupling("coupling setup"))?;
+        let drag_average = (settings.drag_averaging_radius > 0.0)
+            .then(|| SphereAverage::new(mesh_coupling.mesh()));
         let mut cfd_dem = Self {
             simulation,
             mesh_coupling,
             settings,
             last: None,
+            drag_average,
         };
         cfd_dem.simulation.particles_mut().enable_external_forces();
         Ok(cfd_dem)
@@ -245,8 +250,9 @@ impl CfdDem {
         Ok((correction, seen))
     }
 
-    /// beta of every particle from the mapped eps, the fluid's rho, mu and the velocity the
-    /// particles see (0 outside the mesh).
+    /// beta of every particle from the mapped eps (at the particle, or averaged around it with
+    /// `dragAveragingRadius`), the fluid's rho, mu and the velocity the particles see (0 outside
+    /// the mesh).
     fn beta(
         &self,
         mapped: &MappedParticles,
@@ -264,6 +270,12 @@ impl CfdDem {
             ) else {
                 continue;
             };
+            let eps = self.drag_average.as_ref().map_or(eps, |average| {
+                let radius = self.settings.drag_averaging_radius * 2.0 * store.radius[i];
+                average
+                    .average(&store.position[i], radius, &mapped.void_fraction)
+                    .unwrap_or(eps)
+            });
             // A parcel of coarse graining k: k^3 real particles of diameter d / k, each with
             // the drag of its own Reynolds number.
             let k = self.settings.coarse_graining;

@@ -68,12 +68,17 @@ pub fn setting_advice(
                 3.0 * scales.largest_diameter
             ));
         }
-        Smoothing::None if scales.smallest_cell < SELF_VOLUME_BELOW * scales.largest_diameter => {
+        Smoothing::None
+            if scales.smallest_cell < SELF_VOLUME_BELOW * scales.largest_diameter
+                && settings.drag_averaging_radius == 0.0 =>
+        {
             advice.push(format!(
                 "the smallest cell ({:.3e} m) is {cells_per_diameter:.2} particle diameters \
-                 ({:.3e} m) and smoothing is none: a particle then sees its own volume in the \
-                 void fraction of its cell and its drag is too high (a lone sphere settles too \
-                 slowly); set smoothing {{ type diffusion; length {:.3e}; }} (3 diameters)",
+                 ({:.3e} m), smoothing is none and dragAveragingRadius 0: a particle then sees \
+                 its own volume in the void fraction of its cell and its drag is too high (a \
+                 lone sphere settles too slowly); set dragAveragingRadius 3 (the drag sees the \
+                 void fraction over 3 diameters around the particle), or smoothing {{ type \
+                 diffusion; length {:.3e}; }} (3 diameters)",
                 scales.smallest_cell,
                 scales.largest_diameter,
                 3.0 * scales.largest_diameter
@@ -160,6 +165,10 @@ mod tests {
         );
         assert_eq!(fine.len(), 1, "{fine:?}");
         assert!(fine[0].contains("smoothing is none") && fine[0].contains("8.100e-3"));
+        // The same mesh with the drag's void fraction averaged over 3 diameters: nothing to say.
+        let mut averaged = with(none, divided);
+        averaged.drag_averaging_radius = 3.0;
+        assert!(setting_advice(&averaged, &dem("none", 0.0), &scales(2.7e-3, 2.7e-3)).is_empty());
         // The same mesh smoothed over 3 diameters: nothing to say.
         let smoothed = Smoothing::Diffusion { length: 8.1e-3 };
         assert!(setting_advice(

@@ -7,6 +7,7 @@ mod divided;
 mod input_check;
 mod mapping_result;
 mod particle_cell_weights;
+mod sphere_average;
 mod void_fraction_model;
 
 pub use bounding::{bound_solid_volume, void_fraction_from_solid, BoundingReport};
@@ -14,4 +15,5 @@ pub use centre::map_centre;
 pub use divided::{map_divided, unit_satellite_offsets, POINTS_PER_PARTICLE};
 pub use mapping_result::{sphere_volume, MappingResult};
 pub use particle_cell_weights::ParticleCellWeights;
+pub use sphere_average::SphereAverage;
 pub use void_fraction_model::VoidFractionModel;
