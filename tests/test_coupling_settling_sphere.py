@@ -5,7 +5,7 @@ Reference: the force balance of a sphere at terminal velocity v_t,
     (rho_p - rho_f) g pi d^3 / 6 = 1/2 C_d(Re) rho_f (pi d^2 / 4) v_t^2,
 with the Dallavalle C_d(Re) = (0.63 + 4.8 / sqrt(Re))^2, Re = rho_f d v_t / mu,
 which is Di Felice's (1994) drag at eps = 1 (the sphere occupies 5e-4 of its
-cell). Solved here by bisection, independently of rust-dem. The particle
+cell). Solved by bisection in tools/reference_correlations.py, independently of rust-dem. The particle
 speed is read from postProcessing/dem/0/demStats.dat (kinetic energy of the
 one particle: a falling sphere does not rotate), and checked against its
 mean-velocity columns.
@@ -22,12 +22,16 @@ buoyancy is the pressureGradient force -V_p grad p of the hydrostatic p.
 import math
 import os
 import re
+import sys
 
 import numpy as np
 import pytest
 
-from conftest import CASES
+from conftest import CASES, ROOT
 from foam_case import copy_case, set_entry
+
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from reference_correlations import terminal_velocity  # noqa: E402
 
 RHO_P, RHO_F, MU, D, G = 2500.0, 1000.0, 1.0e-3, 0.002, 9.81
 
@@ -81,19 +85,7 @@ regions ( boxToCell { box (-1 -1 -1) (1 0.22 1); fieldValues ( volScalarFieldVal
 
 
 def dallavalle_terminal_velocity():
-    def residual(v):
-        reynolds = RHO_F * D * v / MU
-        cd = (0.63 + 4.8 / math.sqrt(reynolds)) ** 2
-        return (RHO_P - RHO_F) * G * math.pi * D**3 / 6 - 0.5 * cd * RHO_F * math.pi * D**2 / 4 * v**2
-
-    low, high = 1e-6, 10.0
-    for _ in range(200):
-        middle = 0.5 * (low + high)
-        if residual(middle) > 0:
-            low = middle
-        else:
-            high = middle
-    return 0.5 * (low + high)
+    return terminal_velocity(RHO_P, RHO_F, MU, D, G)
 
 
 @pytest.mark.parametrize("k", [1, 2], ids=["real", "coarseGraining2"])

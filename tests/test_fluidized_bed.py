@@ -75,6 +75,7 @@ from foam_case import copy_case, read_internal_field, set_entry
 
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import vtp_particles  # noqa: E402
+from reference_correlations import ergun_pressure_gradient  # noqa: E402
 
 CASE = os.path.join(CASES, "fluidizedBed")
 
@@ -100,9 +101,7 @@ BUOYANT_WEIGHT_PER_AREA = N_PARTICLES * M_P * G * (1 - RHO_F / RHO_P) / AREA
 
 def ergun_pressure_drop_per_length(eps, superficial_velocity, diameter=D):
     """Ergun (1952), Pa/m."""
-    u = superficial_velocity
-    return (150 * MU * (1 - eps) ** 2 * u / (eps**3 * diameter**2)
-            + 1.75 * RHO_F * (1 - eps) * u**2 / (eps**3 * diameter))
+    return ergun_pressure_gradient(eps, superficial_velocity, diameter, MU, RHO_F)
 
 
 def ergun_minimum_fluidization_velocity(eps, diameter=D):
