@@ -156,6 +156,9 @@ class Scene:
     def make_case(self, work, label, settings):
         raise NotImplementedError
 
+    def case_path(self, work, label, settings):
+        return os.path.join(work, label)
+
     def apply_mesh(self, case, dx_over_dp):
         raise NotImplementedError
 
@@ -261,7 +264,9 @@ class SettlingSphere(Scene):
         stats = demstats(case)
         time, speed = stats["time"], np.abs(stats["meanVelocityY"])
         last = time > time[-1] - self.window
-        return {"v_t": float(speed[last].mean()), "settled": float(np.ptp(speed[last]) / speed[last].mean())}
+        # the spread of the speed over the window, relative: a sphere crossing cells in two-way
+        # coupling (or not yet settled) shows here
+        return {"v_t": float(speed[last].mean()), "v spread": float(np.ptp(speed[last]) / speed[last].mean())}
 
     def reference(self, results):
         return {"v_t": terminal_velocity(self.rho_p, self.rho_f, self.mu, self.diameter)}
@@ -270,6 +275,7 @@ class SettlingSphere(Scene):
         # label, in --quick, edits from the base (dx/dp 3, divided, no smoothing, Di Felice,
         # mappingWeights, demTimeStepFraction 0.2, two-way)
         ("base: dx/dp 3, divided", True, {}),
+        ("base, run again (cost spread)", False, {}),
         ("dx/dp 0.5", False, {"dx/dp": 0.5}),
         ("dx/dp 1", True, {"dx/dp": 1}),
         ("dx/dp 1.5", False, {"dx/dp": 1.5}),
@@ -372,6 +378,7 @@ class FixedBed(Scene):
         # from the base: the case's mesh (3 mm = 3 dp), divided, no smoothing, Gidaspow,
         # mappingWeights, demTimeStepFraction 0.2, E 3 MPa
         ("base: dx/dp 3, divided", True, {}),
+        ("base, run again (cost spread)", False, {}),
         ("dx/dp 1", True, {"dx/dp": 1}),
         ("dx/dp 1.5", False, {"dx/dp": 1.5}),
         ("dx/dp 2", False, {"dx/dp": 2}),
@@ -410,6 +417,9 @@ class Goldschmidt(Scene):
         k = settings.get("coarseGraining", self.base_k)
         case, _ = coarse_graining.prepare(os.path.join(work, label), k, self.end_time)
         return case
+
+    def case_path(self, work, label, settings):
+        return os.path.join(work, label, f"k{settings.get('coarseGraining', self.base_k)}")
 
     def setup(self, case, settings):
         if "seed" in settings:
@@ -523,6 +533,7 @@ class DamBreak(Scene):
         ("dx/dp 1.85", False, {"dx/dp": 1.85}),
         ("dx/dp 2.8", False, {"dx/dp": 2.8}),
         ("base: dx/dp 3.7", True, {}),
+        ("base, run again (cost spread)", False, {}),
         ("dx/dp 5", True, {"dx/dp": 5.0}),
         ("centre", True, {"demProperties/voidFractionModel": "centre"}),
         ("lambda 3 dp", False, {"lambda/dp": 3}),
@@ -554,15 +565,24 @@ def slug(label):
 
 
 def run_row(scene, work, solver, label, settings):
-    """Runs one row; returns {"figures", "cpu", "simulated"} or {"stopped": reason, ...}."""
-    case = scene.make_case(work, slug(label), settings)
-    scene.setup(case, settings)
-    must_run(["blockMesh"], case, "log.blockMesh")
-    if hasattr(scene, "prepare_mesh"):
-        scene.prepare_mesh(case)
-    env = dict(os.environ, RAYON_NUM_THREADS="1")
-    status = run_quietly([solver], case, "log.demIsoFoam", env=env)
-    with open(os.path.join(case, "log.demIsoFoam")) as handle:
+    """Runs one row; returns {"figures", "cpu", "simulated"} or {"stopped": reason, ...}. A run
+    finished in `work` by an earlier invocation with the same --work is measured, not run again."""
+    case = scene.case_path(work, slug(label), settings)
+    log_path = os.path.join(case, "log.demIsoFoam")
+    finished = os.path.isfile(log_path) and open(log_path).read().rstrip().endswith("End")
+    if not finished:
+        if os.path.isdir(os.path.join(work, slug(label))):
+            shutil.rmtree(os.path.join(work, slug(label)))
+        case = scene.make_case(work, slug(label), settings)
+        scene.setup(case, settings)
+        must_run(["blockMesh"], case, "log.blockMesh")
+        if hasattr(scene, "prepare_mesh"):
+            scene.prepare_mesh(case)
+        env = dict(os.environ, RAYON_NUM_THREADS="1")
+        status = run_quietly([solver], case, "log.demIsoFoam", env=env)
+    else:
+        status = 0
+    with open(log_path) as handle:
         log = handle.read()
     executions = re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)
     times = re.findall(r"^Time = ([0-9.eE+-]+)$", log, re.MULTILINE)
@@ -626,13 +646,14 @@ def report(scene, results, reference, args, built_from, out):
     base = next((r for label, r in results.items() if label.startswith("base") and "figures" in r), None)
     base_cost = base["cpu"] / base["simulated"] if base else None
     figure_names = sorted({name for r in results.values() if "figures" in r for name in r["figures"]
-                           if name != "settled"})
+                           })
     error_names = list(scene.quantity)
     header = (["setting", "edits"] + [f"{n}" for n in figure_names] + [f"{n} error" for n in error_names]
               + ["CPU s", "sim s", "CPU s / sim s", "cost vs base"])
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for label, r in results.items():
-        edits = ", ".join(f"`{k.split('/')[-1]} {v}`" for k, v in r["settings"].items()) or "-"
+        edits = ", ".join(f"`{k.split('/', 1)[1] if k.startswith(('demProperties/', 'controlDict/')) else k} {v}`"
+                          for k, v in r["settings"].items()) or "-"
         cost = r["cpu"] / r["simulated"] if r["simulated"] else float("nan")
         if "figures" in r:
             cells = [fmt(r["figures"][n]) for n in figure_names]
