@@ -65,6 +65,7 @@ import coarse_graining  # noqa: E402  (the bubbling bed's fill and figures)
 import interface_front  # noqa: E402
 import vtp_particles  # noqa: E402
 from foam_case import copy_case, read_internal_field, time_dirs  # noqa: E402
+from pareto import pareto_front  # noqa: E402
 from reference_correlations import ergun_pressure_gradient, terminal_velocity  # noqa: E402
 
 
@@ -629,16 +630,6 @@ def commit():
 
 def fmt(value, spec=".4g"):
     return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else format(value, spec)
-
-
-def pareto_front(points):
-    """The points no other point beats in both cost and error, by increasing cost."""
-    front, best = [], float("inf")
-    for cost, error, label in sorted(points):
-        if error < best:
-            front.append((cost, error, label))
-            best = error
-    return front
 
 
 def report(scene, results, reference, args, built_from, out):
