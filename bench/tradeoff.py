@@ -34,7 +34,7 @@ so adding a setting to a sweep is one line in a scene's ROWS. The figures and th
                   area (the gas carries a fluidized bed), and its fluctuation and the bed height
                   against the k = 1 run of real beads, the most accurate affordable here
   damBreak        cases/sunSakaiDamBreak to t = 0.1 s (t* = 1.98): the water front x* and the
-                  remaining height z* at t = 0.05 and 0.1 s against the 40 x 20 x 60 mesh with
+                  remaining height z* at t = 0.06 and 0.1 s (written times; t* = 1.19, 1.98) against the 40 x 20 x 60 mesh with
                   half its DEM step, the finest mesh and DEM step affordable here
 
 CPU s / sim s is the solver log's last ExecutionTime over the simulated time; every solver runs
@@ -480,7 +480,7 @@ class DamBreak(Scene):
     diameter = 0.0027
     a, length = 0.05, 0.2
     end_time = 0.1
-    samples = (0.05, 0.1)
+    samples = (0.06, 0.1)  # written times (writeInterval 0.02 s)
     # dx/dp -> cells (the tank is 0.2 x 0.1 x 0.3 m)
     meshes = {5.0: (15, 7, 22), 3.7: (20, 10, 30), 2.8: (27, 13, 40), 1.85: (40, 20, 60)}
     quantity = {"x*": ("-", "40x20x60, half DEM step"), "z*": ("-", "40x20x60, half DEM step")}
