@@ -33,9 +33,10 @@ so adding a setting to a sweep is one line in a scene's ROWS. The figures and th
                   0.6 s, averages after 0.3 s: the mean pressure drop against the bed weight per
                   area (the gas carries a fluidized bed), and its fluctuation and the bed height
                   against the k = 1 run of real beads, the most accurate affordable here
-  damBreak        cases/sunSakaiDamBreak to t = 0.1 s (t* = 1.98): the water front x* and the
-                  remaining height z* at t = 0.06 and 0.1 s (written times; t* = 1.19, 1.98) against the 40 x 20 x 60 mesh with
-                  half its DEM step, the finest mesh and DEM step affordable here
+  damBreak        cases/sunSakaiDamBreak to t = 0.1 s: the water front x* and the remaining
+                  height z* at the written times 0.06 and 0.1 s (t* = 1.19, 1.98), the larger of
+                  the two errors of each, against the 40 x 20 x 60 mesh with half its DEM step,
+                  the finest mesh and DEM step affordable here
 
 CPU s / sim s is the solver log's last ExecutionTime over the simulated time; every solver runs
 alone, one after the other, on one thread (RAYON_NUM_THREADS=1). A run the solver stops (an
