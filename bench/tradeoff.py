@@ -678,34 +678,53 @@ def report(scene, results, reference, args, built_from, out):
 
 
 def plot(scene, results, error_names, path):
+    """One panel per error: every finished run a numbered point (the key on the right names its
+    setting), the base and the reference in red, the Pareto front as a staircase."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(error_names), figsize=(6.4 * len(error_names), 5.0), squeeze=False)
-    for ax, name in zip(axes[0], error_names):
+    numbers = {label: n + 1 for n, label in enumerate(results)}
+    panels = len(error_names)
+    fig = plt.figure(figsize=(4.6 * panels + 3.4, 4.6))
+    grid = fig.add_gridspec(1, panels + 1, width_ratios=[1] * panels + [0.75])
+    for column, name in enumerate(error_names):
+        ax = fig.add_subplot(grid[0, column])
         points = [(r["cpu"] / r["simulated"], 100 * max(r["errors"][name], 1e-4), label)
                   for label, r in results.items() if "figures" in r and r["errors"].get(name) is not None]
         if not points:
-            ax.set_visible(False)
+            ax.text(0.5, 0.5, f"no reference for {name}", ha="center", transform=ax.transAxes)
             continue
-        for cost, error, label in points:
-            ax.plot(cost, error, "o", color="tab:red" if label.startswith(("base", "reference")) else "tab:blue",
-                    ms=5)
-            ax.annotate(label, (cost, error), textcoords="offset points", xytext=(4, 3), fontsize=6.5)
         front = pareto_front(points)
-        ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="k", lw=1, alpha=0.6,
-                label="Pareto front")
+        # the staircase runs on to the dearest run: nothing right of a front point beats it
+        right = max(p[0] for p in points)
+        ax.step([p[0] for p in front] + [right], [p[1] for p in front] + [front[-1][1]], where="post",
+                color="0.3", lw=1, zorder=1)
+        ax.plot([p[0] for p in front], [p[1] for p in front], "o", ms=9, mfc="none", mec="k", mew=0.8,
+                label="Pareto front", zorder=3)
+        for cost, error, label in points:
+            special = label.startswith(("base", "reference"))
+            ax.plot(cost, error, "o", ms=4, color="tab:red" if special else "tab:blue", zorder=2)
+            ax.annotate(str(numbers[label]), (cost, error), textcoords="offset points", xytext=(3, 2),
+                        fontsize=7)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("CPU s per simulated s")
-        ax.set_ylabel(f"|error| of {name} (%) against {scene.quantity[name][1]}")
+        ax.set_ylabel(f"|error| of {name} (%)")
+        ax.set_title(f"{name} against {scene.quantity[name][1]}", fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
-    fig.suptitle(f"{scene.name}: error against cost, one setting at a time from the base (red)", fontsize=10)
+        ax.legend(fontsize=7, loc="best")
+    key = fig.add_subplot(grid[0, panels])
+    key.axis("off")
+    lines = [f"{numbers[label]:>2}  {label}" + ("" if "figures" in r else "  (stopped)")
+             for label, r in results.items()]
+    key.text(0, 1, "\n".join(lines), va="top", ha="left", fontsize=6.5, family="monospace",
+             transform=key.transAxes)
+    fig.suptitle(f"{scene.name}: error against cost, one setting at a time from the base (red)",
+                 fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
