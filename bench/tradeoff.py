@@ -30,9 +30,9 @@ so adding a setting to a sweep is one line in a scene's ROWS. The figures and th
                   (as tests/test_fluidized_bed.py): the pressure drop over 0.1 - 0.2 s against
                   Ergun's with the lattice's voidfraction and height
   goldschmidt     the Goldschmidt bubbling bed from bench/coarse_graining.py's random fill, to
-                  0.6 s, averages after 0.3 s: the mean pressure drop against the bed weight per
-                  area (the gas carries a fluidized bed), and its fluctuation and the bed height
-                  against the k = 1 run of real beads, the most accurate affordable here
+                  0.6 s, averages after 0.3 s: the mean and the standard deviation of the
+                  pressure drop and the bed height (coarse_graining.figures) against the k = 1
+                  run of real beads, the most accurate affordable here
   damBreak        cases/sunSakaiDamBreak to t = 0.1 s: the water front x* and the remaining
                   height z* at the written times 0.06 and 0.1 s (t* = 1.19, 1.98), the larger of
                   the two errors of each, against the 40 x 20 x 60 mesh with half its DEM step,
@@ -405,15 +405,16 @@ class FixedBed(Scene):
 
 class Goldschmidt(Scene):
     """cases/goldschmidt from bench/coarse_graining.py's random fill (the same solid volume as
-    24,750 beads of 2.5 mm; k^3 times fewer parcels at coarseGraining k). The base is k = 2; the
-    k = 1 run of real beads is the reference of the fluctuation and the bed height."""
+    24,750 beads of 2.5 mm; k^3 times fewer parcels at coarseGraining k), to 0.6 s, averages
+    over 0.3 - 0.6 s: the bed has formed by 0.2 s and the window holds its first bubbles, so the
+    mean pressure drop is not yet the bed weight per area (2,230 Pa). The base is k = 2; the
+    k = 1 run of real beads over the same window is the reference of every figure."""
 
     name = "goldschmidt"
     diameter = 0.0025
     end_time, start = 0.6, 0.3
     base_k = 2
-    quantity = {"dp mean": ("Pa", "bed weight per area"), "dp std": ("Pa", "k = 1"),
-                "bed height": ("m", "k = 1")}
+    quantity = {"dp mean": ("Pa", "k = 1"), "dp std": ("Pa", "k = 1"), "bed height": ("m", "k = 1")}
 
     def make_case(self, work, label, settings):
         k = settings.get("coarseGraining", self.base_k)
@@ -445,13 +446,10 @@ class Goldschmidt(Scene):
         return {"dp mean": found["dp mean"], "dp std": found["dp std"], "bed height": found["bed height"]}
 
     def reference(self, results):
-        import goldschmidt
-        weight = (24750 * goldschmidt.PARTICLE_DENSITY * math.pi * self.diameter**3 / 6 * goldschmidt.GRAVITY
-                  * (1 - goldschmidt.GAS_DENSITY / goldschmidt.PARTICLE_DENSITY) / goldschmidt.BED_AREA)
         real = results.get("k = 1 (real beads)")
-        ok = real is not None and "figures" in real
-        return {"dp mean": weight, "dp std": real["figures"]["dp std"] if ok else None,
-                "bed height": real["figures"]["bed height"] if ok else None}
+        if real is None or "figures" not in real:
+            return {name: None for name in self.quantity}
+        return {name: real["figures"][name] for name in self.quantity}
 
     rows = [
         # from the base: k = 2, divided, no smoothing, Gidaspow, mappingWeights,
