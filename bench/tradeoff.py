@@ -280,7 +280,7 @@ class SettlingSphere(Scene):
         ("base, run again (cost spread)", False, {}),
         ("dx/dp 0.5", False, {"dx/dp": 0.5}),
         ("dx/dp 1", True, {"dx/dp": 1}),
-        ("dx/dp 1.5", False, {"dx/dp": 1.5}),
+        ("dx/dp 1.5", True, {"dx/dp": 1.5}),
         ("dx/dp 2", False, {"dx/dp": 2}),
         ("dx/dp 5", True, {"dx/dp": 5}),
         ("centre", False, {"demProperties/voidFractionModel": "centre"}),
@@ -381,8 +381,8 @@ class FixedBed(Scene):
         # mappingWeights, demTimeStepFraction 0.2, E 3 MPa
         ("base: dx/dp 3, divided", True, {}),
         ("base, run again (cost spread)", False, {}),
-        ("dx/dp 1", True, {"dx/dp": 1}),
-        ("dx/dp 1.5", False, {"dx/dp": 1.5}),
+        ("dx/dp 1", False, {"dx/dp": 1}),
+        ("dx/dp 1.5", True, {"dx/dp": 1.5}),
         ("dx/dp 2", False, {"dx/dp": 2}),
         ("dx/dp 5", True, {"dx/dp": 5}),
         ("centre", True, {"demProperties/voidFractionModel": "centre"}),
@@ -454,11 +454,11 @@ class Goldschmidt(Scene):
     rows = [
         # from the base: k = 2, divided, no smoothing, Gidaspow, mappingWeights,
         # demTimeStepFraction 0.2, E 1e8 Pa, maxCo 0.5
-        ("k = 1 (real beads)", False, {"coarseGraining": 1}),
+        ("k = 1 (real beads)", True, {"coarseGraining": 1}),
         ("base: k = 2", True, {}),
         ("k = 3", True, {"coarseGraining": 3}),
         ("k = 2, fill seed 2", False, {"seed": 2}),
-        ("centre", True, {"demProperties/voidFractionModel": "centre"}),
+        ("centre", False, {"demProperties/voidFractionModel": "centre"}),
         ("lambda 3 dp", False, {"lambda/dp": 3}),
         ("demTimeStepFraction 0.4", False, {"demProperties/demTimeStepFraction": 0.4}),
         ("E 1e7 Pa", False, {"youngsModulus": 1e7}),
