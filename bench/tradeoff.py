@@ -70,6 +70,9 @@ from pareto import pareto_front  # noqa: E402
 from reference_correlations import ergun_pressure_gradient, terminal_velocity  # noqa: E402
 
 
+SOLVER = ["demIsoFoam"]  # the solver's path, for the report
+
+
 def fail(message):
     sys.exit(f"bench/tradeoff: {message}")
 
@@ -663,7 +666,8 @@ def report(scene, results, reference, args, built_from, out):
     with open(os.path.join(out, f"{date}-tradeoff-{scene.name}.md"), "w") as handle:
         handle.write(
             f"# Speed against accuracy: {scene.name} ({date})\n\n"
-            f"Command: `{command}`  \nCommit: {built_from} (the solver copied at the start)  \n"
+            f"Command: `{command}`  \nCommit: {built_from} (of this checkout; the solver: {SOLVER[0]}, copied "
+            "at the start)  \n"
             f"Machine: {machine()}; shared with other jobs, so costs are CPU seconds  \n"
             f"Scene: {' '.join(doc.split())}  \n"
             f"Errors against: {ref_text}{' (' + ref_values + ')' if ref_values else ''}; "
@@ -743,6 +747,7 @@ def main():
     source = shutil.which("demIsoFoam")
     if source is None:
         fail("demIsoFoam not found on PATH; run ./Allrun --build-only")
+    SOLVER[0] = source
     solver = os.path.join(work, "demIsoFoam")
     shutil.copy2(source, solver)  # a rebuild of the tree meanwhile does not change the binary
     built_from = commit()
