@@ -590,7 +590,7 @@ def run_row(scene, work, solver, label, settings):
     executions = re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)
     times = re.findall(r"^Time = ([0-9.eE+-]+)$", log, re.MULTILINE)
     result = {"case": case, "cpu": float(executions[-1]) if executions else float("nan"),
-              "simulated": float(times[-1]) if times else 0.0}
+              "simulated": float(times[-1]) if times else 0.0, "steps": len(times)}
     if status != 0:
         reason = re.search(r"--> FOAM FATAL[^\n]*\n+([^\n]+(?:\n[^\n]+)?)", log)
         result["stopped"] = (" ".join(reason.group(1).split()) if reason else f"exit status {status}")[:160]
@@ -642,7 +642,7 @@ def report(scene, results, reference, args, built_from, out):
                            })
     error_names = list(scene.quantity)
     header = (["setting", "edits"] + [f"{n}" for n in figure_names] + [f"{n} error" for n in error_names]
-              + ["CPU s", "sim s", "CPU s / sim s", "cost vs base"])
+              + ["fluid steps", "CPU s", "sim s", "CPU s / sim s", "cost vs base"])
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for label, r in results.items():
         edits = ", ".join(f"`{k.split('/', 1)[1] if k.startswith(('demProperties/', 'controlDict/')) else k} {v}`"
@@ -654,7 +654,7 @@ def report(scene, results, reference, args, built_from, out):
                 " %" if r["errors"][n] is not None else "") for n in error_names]
         else:
             cells = [f"stopped at {r['simulated']:g} s: {r['stopped']}"] + ["-"] * (len(figure_names) + len(error_names) - 1)
-        cells += [fmt(r["cpu"], ".1f"), fmt(r["simulated"], "g"), fmt(cost, ".1f"),
+        cells += [str(r["steps"]), fmt(r["cpu"], ".1f"), fmt(r["simulated"], "g"), fmt(cost, ".1f"),
                   fmt(cost / base_cost if base_cost else None, ".2f")]
         lines.append(f"| {label} | {edits} | " + " | ".join(cells) + " |")
     table = "\n".join(lines)
