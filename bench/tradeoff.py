@@ -634,6 +634,13 @@ def fmt(value, spec=".4g"):
     return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else format(value, spec)
 
 
+def edit_text(key, value):
+    """`entry value` of one edit, as a user writes it."""
+    if key.startswith(("demProperties/", "controlDict/")):
+        key = key.split("/", 1)[1]
+    return f"{key} {value:g}" if isinstance(value, float) else f"{key} {value}"
+
+
 def report(scene, results, reference, args, built_from, out):
     date = datetime.date.today().isoformat()
     base = next((r for label, r in results.items() if label.startswith("base") and "figures" in r), None)
@@ -645,8 +652,7 @@ def report(scene, results, reference, args, built_from, out):
               + ["fluid steps", "CPU s", "sim s", "CPU s / sim s", "cost vs base"])
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for label, r in results.items():
-        edits = ", ".join(f"`{k.split('/', 1)[1] if k.startswith(('demProperties/', 'controlDict/')) else k} {v}`"
-                          for k, v in r["settings"].items()) or "-"
+        edits = ", ".join(f"`{edit_text(k, v)}`" for k, v in r["settings"].items()) or "-"
         cost = r["cpu"] / r["simulated"] if r["simulated"] else float("nan")
         if "figures" in r:
             cells = [fmt(r["figures"][n]) for n in figure_names]
