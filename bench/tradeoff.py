@@ -699,8 +699,15 @@ def plot(scene, results, error_names, path):
     grid = fig.add_gridspec(1, panels + 1, width_ratios=[1] * panels + [0.75])
     for column, name in enumerate(error_names):
         ax = fig.add_subplot(grid[0, column])
-        points = [(r["cpu"] / r["simulated"], 100 * max(r["errors"][name], 1e-4), label)
-                  for label, r in results.items() if "figures" in r and r["errors"].get(name) is not None]
+        finished = [(label, r) for label, r in results.items()
+                    if "figures" in r and r["errors"].get(name) is not None]
+        # the reference run itself (error 0) as a line at its cost
+        for label, r in finished:
+            if r["errors"][name] == 0:
+                ax.axvline(r["cpu"] / r["simulated"], color="tab:red", ls="--", lw=1,
+                           label=f"{numbers[label]}: the reference's cost")
+        points = [(r["cpu"] / r["simulated"], 100 * r["errors"][name], label) for label, r in finished
+                  if r["errors"][name] > 0]
         if not points:
             ax.text(0.5, 0.5, f"no reference for {name}", ha="center", transform=ax.transAxes)
             continue
