@@ -65,7 +65,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 import coarse_graining  # noqa: E402  (the bubbling bed's fill and figures)
 import interface_front  # noqa: E402
 import vtp_particles  # noqa: E402
-from foam_case import copy_case, read_internal_field, time_dirs  # noqa: E402
+from foam_case import copy_case  # noqa: E402
 from pareto import pareto_front  # noqa: E402
 from reference_correlations import ergun_pressure_gradient, terminal_velocity  # noqa: E402
 
