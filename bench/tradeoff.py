@@ -392,7 +392,7 @@ class FixedBed(Scene):
         ("dx/dp 1.5, centre", False, {"dx/dp": 1.5, "demProperties/voidFractionModel": "centre"}),
         ("dx/dp 1, lambda 1 dp", False, {"dx/dp": 1, "lambda/dp": 1}),
         ("dx/dp 1, lambda 2 dp", False, {"dx/dp": 1, "lambda/dp": 2}),
-        ("dx/dp 1, lambda 3 dp", True, {"dx/dp": 1, "lambda/dp": 3}),
+        ("dx/dp 1, lambda 3 dp", False, {"dx/dp": 1, "lambda/dp": 3}),
         ("lambda 3 dp", False, {"lambda/dp": 3}),
         ("interpolation cell", False, {"demProperties/interpolation": "cell"}),
         ("interpolation cellPoint", False, {"demProperties/interpolation": "cellPoint"}),
@@ -459,7 +459,7 @@ class Goldschmidt(Scene):
         # demTimeStepFraction 0.2, E 1e8 Pa, maxCo 0.5
         ("k = 1 (real beads)", True, {"coarseGraining": 1}),
         ("base: k = 2", True, {}),
-        ("k = 3", True, {"coarseGraining": 3}),
+        ("k = 3", False, {"coarseGraining": 3}),
         ("k = 2, fill seed 2", False, {"seed": 2}),
         ("centre", False, {"demProperties/voidFractionModel": "centre"}),
         ("lambda 3 dp", False, {"lambda/dp": 3}),
@@ -532,7 +532,7 @@ class DamBreak(Scene):
         # from the base: the quick mesh (dx/dp 3.7), divided, no smoothing, Di Felice,
         # mappingWeights, demTimeStepFraction 0.0589 (a DEM step of 1e-5 s), E 5 MPa,
         # maxCo 0.5 with maxDeltaT 5e-4 s, isoAdvector
-        ("reference: dx/dp 1.85, DEM step / 2", False, {"dx/dp": 1.85, "demProperties/demTimeStepFraction": 0.02945}),
+        ("reference: dx/dp 1.85, DEM step / 2", True, {"dx/dp": 1.85, "demProperties/demTimeStepFraction": 0.02945}),
         ("dx/dp 1.85", False, {"dx/dp": 1.85}),
         ("dx/dp 2.8", False, {"dx/dp": 2.8}),
         ("base: dx/dp 3.7", True, {}),

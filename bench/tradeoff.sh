@@ -8,7 +8,7 @@
 #   bash bench/tradeoff.sh [--quick] [--work DIR] [scene ...]
 #
 #   scene      settlingSphere fixedBed goldschmidt damBreak (default: all)
-#   --quick    the representative subset (about 10 min CPU; the full sweep about 60 min)
+#   --quick    the representative subset (11 min CPU measured; the full sweep 40 min)
 #   --work     scratch directory (default a new one under /tmp)
 # Needs a built solver (./Allrun --build-only).
 set -euo pipefail
