@@ -544,6 +544,7 @@ class DamBreak(Scene):
         ("demTimeStepFraction 0.5", False, {"demProperties/demTimeStepFraction": 0.5}),
         ("E 1e5 Pa", False, {"youngsModulus": 1e5}),
         ("E 5e7 Pa", False, {"youngsModulus": 5e7}),
+        ("E 6e10 Pa (glass)", False, {"youngsModulus": 6e10}),
         ("maxCo 0.1", False, {"controlDict/maxCo": 0.1}),
         ("maxCo 1, maxDeltaT 2e-3", False, {"controlDict/maxCo": 1, "controlDict/maxDeltaT": 2e-3}),
         ("MULES", True, {"interfaceMethod": "MULES"}),
