@@ -303,6 +303,15 @@ class SettlingSphere(Scene):
         ("drag SchillerNaumann", False, {"demProperties/dragModel": "SchillerNaumann"}),
         ("demTimeStepFraction 0.05", False, {"demProperties/demTimeStepFraction": 0.05}),
         ("demTimeStepFraction 0.5", False, {"demProperties/demTimeStepFraction": 0.5}),
+        ("dx/dp 1.5, dragAveragingRadius 3", False, {"dx/dp": 1.5, "demProperties/dragAveragingRadius": 3}),
+        ("dx/dp 1, dragAveragingRadius 3", True, {"dx/dp": 1, "demProperties/dragAveragingRadius": 3}),
+        ("dx/dp 0.5, dragAveragingRadius 3", False, {"dx/dp": 0.5, "demProperties/dragAveragingRadius": 3}),
+        ("dx/dp 1, oneWay, dragAveragingRadius 3", False,
+         {"dx/dp": 1, "demProperties/coupling": "oneWay", "demProperties/dragAveragingRadius": 3}),
+        ("dx/dp 0.5, oneWay, dragAveragingRadius 3", False,
+         {"dx/dp": 0.5, "demProperties/coupling": "oneWay", "demProperties/dragAveragingRadius": 3}),
+        ("dx/dp 1, lambda 3 dp, dragAveragingRadius 3", False,
+         {"dx/dp": 1, "lambda/dp": 3, "demProperties/dragAveragingRadius": 3}),
     ]
 
 
@@ -623,12 +632,7 @@ def machine():
     return "; ".join(" ".join(line.split()) for line in lines)
 
 
-def commit():
-    try:
-        return subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+commit = coarse_graining.commit
 
 
 def fmt(value, spec=".4g"):
