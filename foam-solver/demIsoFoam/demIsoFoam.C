@@ -87,6 +87,7 @@ Description
 #include "fvOptions.H"
 #include "CorrectPhi.H"
 #include "zeroGradientFvPatchFields.H"
+#include "IFstream.H"
 
 #include <chrono>
 #include <cmath>
@@ -109,6 +110,7 @@ int main(int argc, char *argv[])
 
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
+    #include "skipIncompleteTime.H"
     #include "createTime.H"
     #include "restoreTimeValue.H"
     #include "createMesh.H"
