@@ -194,4 +194,66 @@ mod tests {
             .to_string();
         assert!(err.contains("not a rust-dem restart file"), "{err}");
     }
+
+    #[test]
+    fn mutated_files_are_rejected_by_name_without_a_panic() {
+        use rand::{Rng, SeedableRng};
+        let bytes = small().to_restart_bytes().unwrap();
+        let mut random = rand_chacha::ChaCha8Rng::seed_from_u64(20261220);
+        let mut rejected = 0;
+        for case in 0..800 {
+            let mut mutated = bytes.clone();
+            let at = random.gen_range(0..bytes.len());
+            match case % 4 {
+                0 => mutated.truncate(at),
+                1 => mutated[at] ^= 1 << random.gen_range(0..8),
+                2 => {
+                    for _ in 0..random.gen_range(1..16) {
+                        let i = random.gen_range(0..bytes.len());
+                        mutated[i] = random.gen();
+                    }
+                }
+                _ => mutated.insert(at, random.gen()),
+            }
+            if mutated == bytes {
+                continue;
+            }
+            let result =
+                std::panic::catch_unwind(|| Simulation::from_restart_bytes(&mutated, "fuzz.bin"));
+            let error = result
+                .unwrap_or_else(|_| panic!("case {case}: a panic"))
+                .err()
+                .unwrap_or_else(|| panic!("case {case}: a changed file was accepted"));
+            assert!(error.to_string().contains("fuzz.bin"), "{error}");
+            rejected += 1;
+        }
+        assert!(rejected > 790, "{rejected}");
+    }
+
+    #[test]
+    fn a_mutated_state_behind_a_valid_checksum_is_an_error_or_a_state_never_a_panic() {
+        // What the checksum cannot catch (a file written by another program with a valid frame):
+        // the decoder must fail cleanly or give a state, never abort the solver.
+        use rand::{Rng, SeedableRng};
+        let bytes = small().to_restart_bytes().unwrap();
+        let payload = &bytes[HEADER_LENGTH..];
+        let mut random = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for case in 0..400 {
+            let mut mutated = payload.to_vec();
+            let at = random.gen_range(0..payload.len());
+            match case % 3 {
+                0 => mutated.truncate(at),
+                1 => mutated[at] = random.gen(),
+                _ => {
+                    // a length prefix gone huge
+                    let end = (at + 8).min(mutated.len());
+                    mutated[at..end].fill(0xff);
+                }
+            }
+            let framed = frame_restart(RESTART_MAGIC, RESTART_VERSION, &mutated);
+            let result =
+                std::panic::catch_unwind(|| Simulation::from_restart_bytes(&framed, "fuzz.bin"));
+            assert!(result.is_ok(), "case {case}: a panic");
+        }
+    }
 }
