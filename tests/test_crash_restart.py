@@ -125,3 +125,22 @@ def test_a_start_time_naming_an_interrupted_write_stops(foam, tmp_path, referenc
     log = foam.run(case, "demIsoFoam", expect_failure=True)
     assert "startTime 0.002 names the time directory 0.002, which has no particle restart state" in log
     assert os.path.isdir(os.path.join(case, "0.002")), "nothing is moved or deleted"
+
+
+def test_time_directories_of_a_run_without_particles_are_left_alone(foam, tmp_path, reference):
+    """The fluid run first, the particles added after: its time directories never had a particle
+    state and are not interrupted writes (the particles are filled at the latest time)."""
+    prepared, _, _ = reference
+    case = str(tmp_path / "fluidFirst")
+    shutil.copytree(prepared, case)
+    properties = os.path.join(case, "constant", "demProperties")
+    shutil.move(properties, properties + ".later")
+    control = os.path.join(case, "system", "controlDict")
+    set_entry(control, "endTime", "0.002")
+    foam.run(case, "demIsoFoam")
+    shutil.move(properties + ".later", properties)
+    set_entry(control, "endTime", "0.003")
+    log = foam.run(case, "demIsoFoam")
+    assert "its write was interrupted" not in log
+    assert os.path.isdir(os.path.join(case, "0.002")) and not os.path.exists(os.path.join(case, "0.002.incomplete"))
+    assert os.path.isfile(os.path.join(case, "0.003", "dem", "restart.bin"))

@@ -4,10 +4,13 @@
 // such a directory, the particles would be filled again from demProperties
 // and the bed silently lost. So, before the Time is created: with particles
 // in the case and `startFrom latestTime`, a latest time directory (other than
-// the first, which starts from the fills) without the restart state is moved
-// aside to <time>.incomplete (nothing is deleted), with a message, until the
-// latest is complete; the run then starts from it and loses at most one write
-// interval. With `startFrom startTime` naming such a directory the run stops,
+// the first, which starts from the fills) without the restart state, whose
+// particle write had begun (it has dem/) or whose previous write has one, is
+// moved aside to <time>.incomplete (nothing is deleted), with a message,
+// until the latest is complete; the run then starts from it and loses at most
+// one write interval. Time directories of a run without particles (a fluid
+// started first, particles added later) have neither and are left alone.
+// With `startFrom startTime` naming an interrupted directory the run stops,
 // naming it. Decomposed cases keep their times in processor*/ and are not
 // checked here.
 if (!args.parRunControl().parRun())
@@ -38,6 +41,17 @@ if (!args.parRunControl().parRun())
     {
         return casePath/t.name()/"dem"/"restart.bin";
     };
+    // times[i] of a run that writes particle states, but without its own
+    auto interrupted = [&](const instantList& times, const label i)
+    {
+        return
+            i > 0
+         && !isFile(restartState(times[i]))
+         && (
+                isDir(casePath/times[i].name()/"dem")
+             || (i > 1 && isFile(restartState(times[i - 1])))
+            );
+    };
 
     while (hasParticles)
     {
@@ -54,7 +68,7 @@ if (!args.parRunControl().parRun())
         if (startFrom == "latestTime")
         {
             const instant& latest = times.last();
-            if (isFile(restartState(latest)))
+            if (!interrupted(times, times.size() - 1))
             {
                 break;
             }
@@ -80,7 +94,7 @@ if (!args.parRunControl().parRun())
         else if (startFrom == "startTime")
         {
             const label i = TimePaths::findClosestTimeIndex(times, startTime);
-            if (i > 0 && !isFile(restartState(times[i])))
+            if (interrupted(times, i))
             {
                 FatalErrorInFunction
                     << controlDictPath << ": startTime " << startTime
