@@ -14,6 +14,12 @@ License
 #include "Time.H"
 #include "wallPolyPatch.H"
 
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+
 // * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
 
 namespace Foam
@@ -134,6 +140,93 @@ Foam::scalar Foam::demProperties::readBounded
 }
 
 
+namespace
+{
+
+// The top-level keywords of a dictionary file and their lines, by a plain
+// scan (comments, strings, directives and everything inside braces or
+// parentheses skipped). OpenFOAM's parser recovers from a missing ';' or
+// brace with a warning and can drop every entry after it - a 'particles'
+// section lost that way would run the case without particles - so each of
+// these must be in the dictionary read.
+Foam::List<std::pair<std::string, int>> topLevelKeywords(const std::string& text)
+{
+    Foam::List<std::pair<std::string, int>> keywords;
+    int depth = 0;
+    int line = 1;
+    bool statementStart = true;
+    const std::size_t n = text.size();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const char c = text[i];
+        if (c == '\n')
+        {
+            ++line;
+        }
+        else if (c == '/' && i + 1 < n && text[i + 1] == '/')
+        {
+            while (i + 1 < n && text[i + 1] != '\n') ++i;
+        }
+        else if (c == '/' && i + 1 < n && text[i + 1] == '*')
+        {
+            for (i += 2; i + 1 < n && !(text[i] == '*' && text[i + 1] == '/'); ++i)
+            {
+                if (text[i] == '\n') ++line;
+            }
+            ++i;
+        }
+        else if (c == '"')
+        {
+            for (++i; i < n && text[i] != '"'; ++i)
+            {
+                if (text[i] == '\\') ++i;
+                else if (text[i] == '\n') ++line;
+            }
+            statementStart = false;
+        }
+        else if (c == '#' && depth == 0 && statementStart)
+        {
+            while (i + 1 < n && text[i + 1] != '\n') ++i;
+        }
+        else if (c == '{' || c == '(')
+        {
+            ++depth;
+        }
+        else if (c == '}' || c == ')')
+        {
+            depth = depth > 0 ? depth - 1 : 0;
+            statementStart = depth == 0 && c == '}';
+        }
+        else if (c == ';')
+        {
+            statementStart = depth == 0;
+        }
+        else if (depth == 0 && statementStart && (std::isalpha(c) || c == '_'))
+        {
+            std::size_t j = i;
+            while
+            (
+                j < n
+             && (std::isalnum(text[j]) || text[j] == '_' || text[j] == '.')
+            )
+            {
+                ++j;
+            }
+            keywords.append(std::make_pair(text.substr(i, j - i), line));
+            i = j - 1;
+            statementStart = false;
+        }
+        else if (!std::isspace(c))
+        {
+            statementStart = false;
+        }
+    }
+    return keywords;
+}
+
+} // End anonymous namespace
+
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
@@ -169,6 +262,33 @@ Foam::demProperties::demProperties(const fvMesh& mesh, const vector& g)
 
     found_ = true;
     const IOdictionary dict(io);
+
+    {
+        std::ifstream file(io.objectPath());
+        const std::string text
+        (
+            (std::istreambuf_iterator<char>(file)),
+            std::istreambuf_iterator<char>()
+        );
+        for (const auto& keyword : topLevelKeywords(text))
+        {
+            if
+            (
+                keyword.first != "FoamFile"
+             && !dict.found(keyword.first, keyType::LITERAL)
+            )
+            {
+                FatalIOErrorInFunction(dict)
+                    << demPropertiesFile << ": entry '" << keyword.first.c_str()
+                    << "' (line " << keyword.second << ") was not read: a ';'"
+                    << " or a brace before it is likely missing (the parser"
+                    << " dropped it; see its warnings above)" << nl
+                    << "    Valid: every entry ends with ';' and every"
+                    << " '{' has its '}'" << nl
+                    << exit(FatalIOError);
+            }
+        }
+    }
 
     checkKeywords
     (
