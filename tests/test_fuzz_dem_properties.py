@@ -106,3 +106,33 @@ def test_an_entry_lost_to_a_missing_semicolon_stops_the_run(foam, tmp_path):
     line = text[:text.index("\nparticles")].count("\n") + 2
     assert (f"constant/demProperties: entry 'particles' (line {line}) was not read: a ';' or a brace "
             "before it is likely missing") in log
+
+
+@pytest.mark.parametrize("lines, message", [
+    ("0.01 0.01 0.005 nan", "beds.txt', line 1: 'nan' is not a finite number (diameter (m))"),
+    ("0.01 0.01 0.005 -0.002", "beds.txt', line 1: diameter -0.002 m is not valid: it must be > 0"),
+    ("0.01 0.01 abc 0.002", "beds.txt', line 1: 'abc' is not a finite number (z (m))"),
+    ("0.5 0.01 0.005 0.002", "1 particle(s) of the initial fills lie outside the mesh; the first, particle 0, "
+                             "at (0.5 0.01 0.005) m"),
+    ("0.01 0.01 0.005 0.002\n0.01 0.01 0.005 0.002",
+     "initial overlap between particles 0 and 1 is 2.000e-3 m (1.000e0 of the smaller diameter), above the "
+     "tolerance 1.000e-3; place particles further apart, or raise initialOverlapTolerance in "
+     "constant/demProperties"),
+], ids=["nan", "negative-diameter", "text", "outside-the-mesh", "coincident"])
+def test_a_bad_particle_file_stops_by_file_and_line(foam, tmp_path, lines, message):
+    """A particle file (`type file`) with a NaN, a negative diameter, text for a number, a
+    particle outside the 0.2 x 0.1 m box, or two particles in one place."""
+    case = copy_case(os.path.join(CASES, "particleDamBreak"), str(tmp_path / "case"))
+    path = os.path.join(case, "constant", "demProperties")
+    with open(path) as handle:
+        text = handle.read()
+    text, count = re.subn(r"bed\s*\{[^}]*\}", 'bed { type file; file "beds.txt"; material glass; }', text)
+    assert count == 1
+    with open(path, "w") as handle:
+        handle.write(text)
+    with open(os.path.join(case, "beds.txt"), "w") as handle:
+        handle.write(lines + "\n")
+    foam.restore0(case)
+    foam.run(case, "blockMesh")
+    log = foam.run(case, "demIsoFoam", expect_failure=True)
+    assert "FOAM FATAL" in log and message in log, log[-2000:]

@@ -209,7 +209,24 @@ impl Coupling {
                 Path::new(case_dir),
                 self.settings.coarse_graining,
             )?;
-            CfdDem::new(settings, simulation, mesh).map_err(bridge("constant/demProperties"))?
+            let cfd_dem = CfdDem::new(settings, simulation, mesh)
+                .map_err(bridge("constant/demProperties"))?;
+            let outside = cfd_dem
+                .particles_outside_mesh()
+                .map_err(bridge("constant/demProperties"))?;
+            if let Some(&first) = outside.first() {
+                let p = cfd_dem.simulation().particles().position[first];
+                return Err(BridgeError(format!(
+                    "constant/demProperties: {} particle(s) of the initial fills lie outside the \
+                     mesh; the first, particle {first}, at ({} {} {}) m: place the fills inside \
+                     the mesh (check the box, or the coordinates of the particle file, in m)",
+                    outside.len(),
+                    p.x,
+                    p.y,
+                    p.z
+                )));
+            }
+            cfd_dem
         };
         self.cfd_dem = Some(cfd_dem);
         Ok(ParticleStart {

@@ -165,6 +165,19 @@ impl CfdDem {
             })
     }
 
+    /// The particles whose centre lies in no cell of the mesh (indices, in order): an initial
+    /// fill must have none.
+    pub fn particles_outside_mesh(&self) -> CfdDemResult<Vec<usize>> {
+        let mapped = self.map()?;
+        Ok(mapped
+            .mapping
+            .centre_cells
+            .iter()
+            .enumerate()
+            .filter_map(|(i, cell)| cell.is_none().then_some(i))
+            .collect())
+    }
+
     /// Maps the particles where they are now: mapping, smoothing, bounding.
     pub(crate) fn map(&self) -> CfdDemResult<MappedParticles> {
         let store = self.simulation.particles();
