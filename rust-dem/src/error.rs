@@ -54,8 +54,9 @@ pub enum DemError {
         "initial overlap between particles {id_a} and {id_b} is {overlap:.3e} m \
          ({ratio:.3e} of the smaller diameter), above the tolerance {tolerance:.3e}; \
          place particles further apart, or raise initialOverlapTolerance in \
-         constant/demProperties (the fraction of the smaller diameter, default 1e-3) above \
-         {ratio:.3e}, as a bed read back after settling needs (overlaps ~1e-2)"
+         constant/demProperties (DemSettings::initial_overlap_tolerance of rust-dem; the \
+         fraction of the smaller diameter, default 1e-3) above {ratio:.3e}, as a bed read back \
+         after settling needs (overlaps ~1e-2)"
     )]
     InitialOverlap {
         /// Stable id of the first particle.
